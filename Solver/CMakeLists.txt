@@ -1,0 +1,26 @@
+# The solver: pure C++17 + Eigen (+ OpenMP where available). No VTK here.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP)
+
+add_library(dmat_solver STATIC
+  dmat/Types.cpp
+  dmat/MedialMesh.cpp
+  dmat/MaFile.cpp
+  dmat/ObjFile.cpp
+  dmat/Footprint.cpp
+  dmat/EnvelopeQuery.cpp
+  dmat/Correspondence.cpp
+  dmat/ArapModel.cpp
+  dmat/FitParameters.cpp
+  dmat/FrameFitter.cpp
+  dmat/ReconstructionError.cpp
+  dmat/SequenceFitter.cpp
+)
+target_include_directories(dmat_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dmat_solver PUBLIC Eigen3::Eigen)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(dmat_solver PUBLIC OpenMP::OpenMP_CXX)
+endif()
+
+add_executable(dmat-fit tools/dmat_fit.cpp)
+target_link_libraries(dmat-fit PRIVATE dmat_solver)

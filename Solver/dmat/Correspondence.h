@@ -1,0 +1,45 @@
+#pragma once
+// Correspondences between the reference surface and the reference medial mesh
+// (METHOD.md "Correspondences"): computed once, in the reference frame, and
+// kept fixed for the whole sequence.
+#include "dmat/EnvelopeQuery.h"
+#include "dmat/MedialMesh.h"
+
+#include <string>
+#include <vector>
+
+namespace dmat
+{
+/// Which primitive a vertex corresponds to.
+enum class CorrespondenceRule
+{
+  /// The appendix's rule: smallest E_d = (signed distance)^2, the primitive
+  /// whose boundary is nearest (the default).
+  SquaredDistance,
+  /// Smallest signed distance: the primitive that defines the envelope at v.
+  SignedDistance,
+};
+
+/// "squared" / "signed" (for command lines and properties); throws
+/// std::invalid_argument on anything else.
+CorrespondenceRule parseCorrespondenceRule(const std::string& name);
+const char* correspondenceRuleName(CorrespondenceRule rule);
+
+/// Vertex i's footprint on its primitive j(i) in the reference frame.
+struct Correspondence
+{
+  int primitive = -1;
+  Vec3 barycentric = Vec3::Zero(); ///< a_ij over the primitive's spheres, fixed
+  Vec3 normal = Vec3::UnitZ();     ///< u_ij: the reference outward normal
+  double signedDistance = 0.0;     ///< d_i in the reference frame
+};
+
+/// Correspondences of every vertex (accelerated; equal to brute force).
+/// Parallel over vertices; the result does not depend on the thread count.
+std::vector<Correspondence> computeCorrespondences(const std::vector<Vec3>& vertices,
+  const MedialMesh& mesh, const std::vector<Primitive>& primitives, CorrespondenceRule rule);
+
+/// The same by brute force over all primitives (tests).
+std::vector<Correspondence> computeCorrespondencesBruteForce(const std::vector<Vec3>& vertices,
+  const MedialMesh& mesh, const std::vector<Primitive>& primitives, CorrespondenceRule rule);
+} // namespace dmat

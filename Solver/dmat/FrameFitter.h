@@ -1,0 +1,67 @@
+#pragma once
+// Fits the medial mesh to one frame: alternating local and global steps,
+// stage 1 (centres) then stage 2 (centres and radii), METHOD.md "Global step".
+#include "dmat/ArapModel.h"
+#include "dmat/FitParameters.h"
+
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+namespace dmat
+{
+/// Thrown when the caller's cancel flag is raised.
+class FitCancelled : public std::runtime_error
+{
+public:
+  FitCancelled() : std::runtime_error("the fit was cancelled") {}
+};
+
+struct FrameFit
+{
+  std::vector<Vec3> centers;
+  std::vector<double> radii;
+  RigidMotions motions;
+  int stage1Iterations = 0;
+  int stage2Iterations = 0;
+  double energy = 0.0; ///< E after the last step
+  /// E after every local and every global step, in order (non-increasing).
+  std::vector<double> energyHistory;
+  /// Global steps of stage 2 in which the positivity bound of the radii was
+  /// active (a radius held at the bound or the step shortened).
+  int boundedSteps = 0;
+  /// Radii at the bound (within 1e-12 relative) in the final result.
+  int radiiAtBound = 0;
+};
+
+class FrameFitter
+{
+public:
+  /// `reference`: the reference medial mesh (validated by the caller);
+  /// `primitives`, `correspondences`: from the reference frame.
+  FrameFitter(const MedialMesh& reference, std::vector<Primitive> primitives,
+    std::vector<Correspondence> correspondences, const FitParameters& parameters);
+  ~FrameFitter();
+
+  /// Fits `vertices` (one frame, the correspondences' vertex order) starting
+  /// from the spheres (centers, radii). `cancelled` is polled every iteration.
+  FrameFit fit(const std::vector<Vec3>& vertices, const std::vector<Vec3>& centers,
+    const std::vector<double>& radii, const std::function<bool()>& cancelled = {});
+
+  const ArapModel& model() const { return model_; }
+  const FitParameters& parameters() const { return parameters_; }
+  /// The positivity bound of each radius.
+  const std::vector<double>& radiusBounds() const { return radiusBounds_; }
+
+private:
+  bool radiusGlobalStep(const FrameMoments& moments, const std::vector<Vec3>& vertices,
+    double energyBefore, FrameFit& state);
+
+  FitParameters parameters_;
+  ArapModel model_;
+  std::unique_ptr<CenterSolver> centerSolver_;
+  std::unique_ptr<CenterRadiusSolver> radiusSolver_;
+  std::vector<double> radiusBounds_;
+};
+} // namespace dmat

@@ -1,0 +1,79 @@
+#pragma once
+// The sequence driver (METHOD.md): correspondences in the reference frame,
+// then every frame fitted forwards and backwards from the reference frame,
+// each warm-started from its neighbour, with per-vertex and per-frame errors.
+#include "dmat/FitParameters.h"
+#include "dmat/FrameFitter.h"
+#include "dmat/MedialMesh.h"
+#include "dmat/ReconstructionError.h"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace dmat
+{
+/// Frames loaded on demand, so a caller need not hold them all at once.
+struct FrameSource
+{
+  int frameCount = 0;
+  /// Frame k's surface (0-based); may throw (e.g. a bad file), which aborts
+  /// the fit with that error.
+  std::function<TriangleSurface(int frame)> load;
+};
+
+/// A FrameSource over surfaces in memory.
+FrameSource framesInMemory(const std::vector<TriangleSurface>& frames);
+
+struct FrameResult
+{
+  int frame = -1;
+  std::vector<Vec3> centers;
+  std::vector<double> radii;
+  /// Per vertex: distance to the envelope of this frame's medial mesh.
+  std::vector<double> vertexErrors;
+  ErrorStats errors; ///< relative to the reference frame's bounding-box diagonal
+  int iterations = 0; ///< stage 1 + stage 2
+  int stage1Iterations = 0;
+  int stage2Iterations = 0;
+  double energy = 0.0;
+  int boundedSteps = 0;
+  int radiiAtBound = 0;
+  double fitSeconds = 0.0;
+  double errorSeconds = 0.0;
+};
+
+struct SequenceResult
+{
+  int referenceFrame = 0;
+  double referenceDiagonal = 0.0;
+  std::vector<Primitive> primitives;
+  std::vector<Correspondence> correspondences;
+  /// The reference medial mesh as given, measured on the reference frame
+  /// (the output for the reference frame is its fit; see METHOD.md).
+  ErrorStats unfittedReferenceErrors;
+  std::vector<FrameResult> frames; ///< indexed by frame
+  double correspondenceSeconds = 0.0;
+  double totalSeconds = 0.0;
+};
+
+struct SequenceCallbacks
+{
+  /// Fraction done in [0, 1] and a short message.
+  std::function<void(double, const std::string&)> progress;
+  /// Polled often; true aborts with FitCancelled.
+  std::function<bool()> cancelled;
+};
+
+/// Checks one surface: vertices and triangles present, finite coordinates,
+/// indices in range. Throws std::invalid_argument starting with `what`.
+void validateTriangleSurface(const TriangleSurface& surface, const std::string& what);
+
+/// Fits the whole sequence. Throws std::invalid_argument for bad input (the
+/// message names the frame), FitCancelled when cancelled.
+SequenceResult fitSequence(const FrameSource& frames, const MedialMesh& reference,
+  int referenceFrame, const FitParameters& parameters, const SequenceCallbacks& callbacks = {});
+
+/// A frame's fitted medial mesh: the reference connectivity with its spheres.
+MedialMesh fittedMedialMesh(const MedialMesh& reference, const FrameResult& frame);
+} // namespace dmat

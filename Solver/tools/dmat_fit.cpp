@@ -1,0 +1,315 @@
+// dmat-fit: fit one consistent medial mesh to an animated triangle-mesh
+// sequence (OBJ frames) from the command line, like TTK's standalone programs.
+#include "dmat/MaFile.h"
+#include "dmat/ObjFile.h"
+#include "dmat/SequenceFitter.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace
+{
+namespace fs = std::filesystem;
+
+const char* const kUsage =
+  "usage: dmat-fit (--frames F1.obj F2.obj ... | --frames-dir DIR) --medial REF.ma\n"
+  "                [--reference-frame K] [--arap-weight W] [--max-iterations N]\n"
+  "                [--tolerance T] [--no-radii] [--correspondence squared|signed]\n"
+  "                [--out DIR] [--quiet]\n"
+  "Fits the reference medial mesh REF.ma (Q-MAT .ma, made on frame K) to every frame.\n"
+  "  --frames F...          OBJ frames in order (same vertices and faces in each)\n"
+  "  --frames-dir DIR       every .obj in DIR, ordered by the digits in their names\n"
+  "  --reference-frame K    0-based reference frame (default 0)\n"
+  "  --arap-weight W        ARAP weight w of Eq. (8), > 0 (default 1)\n"
+  "  --max-iterations N     iteration cap of each stage (default 50)\n"
+  "  --tolerance T          relative energy decrease that ends a stage (default 1e-6)\n"
+  "  --no-radii             stage 1 only: radii stay those of the reference mesh\n"
+  "  --correspondence R     'squared' (smallest E_d, the appendix) or 'signed'\n"
+  "  --out DIR              write frame_0000.ma ... and errors.csv to DIR\n"
+  "  --quiet                print only the timing lines\n";
+
+struct Options
+{
+  std::vector<std::string> frames;
+  std::string medial;
+  std::string out;
+  int referenceFrame = 0;
+  bool quiet = false;
+  dmat::FitParameters parameters;
+};
+
+[[noreturn]] void usageError(const std::string& message)
+{
+  throw std::invalid_argument(message + " (run dmat-fit --help for usage)");
+}
+
+double parseNumber(const std::string& flag, const std::string& text)
+{
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0')
+  {
+    usageError(flag + " expects a number, got '" + text + "'");
+  }
+  return value;
+}
+
+int parseInteger(const std::string& flag, const std::string& text)
+{
+  char* end = nullptr;
+  const long value = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || value < -1000000000L || value > 1000000000L)
+  {
+    usageError(flag + " expects an integer, got '" + text + "'");
+  }
+  return static_cast<int>(value);
+}
+
+std::vector<std::string> objFilesIn(const std::string& dir)
+{
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+  {
+    usageError("--frames-dir: '" + dir + "' is not a directory");
+  }
+  std::vector<std::string> files;
+  for (const auto& entry : fs::directory_iterator(dir))
+  {
+    std::string ext = entry.path().extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (entry.is_regular_file() && ext == ".obj")
+    {
+      files.push_back(entry.path().string());
+    }
+  }
+  if (files.empty())
+  {
+    usageError("--frames-dir: no .obj file in '" + dir + "'");
+  }
+  return dmat::sortedNumerically(files);
+}
+
+Options parseOptions(int argc, char** argv)
+{
+  Options o;
+  bool framesGiven = false;
+  const auto value = [&](int& i) -> std::string {
+    if (i + 1 >= argc)
+    {
+      usageError(std::string(argv[i]) + " expects a value");
+    }
+    return argv[++i];
+  };
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string arg = argv[i];
+    if (arg == "--help" || arg == "-h")
+    {
+      std::cout << kUsage;
+      std::exit(0);
+    }
+    else if (arg == "--frames")
+    {
+      if (framesGiven)
+      {
+        usageError("give --frames or --frames-dir once");
+      }
+      framesGiven = true;
+      while (i + 1 < argc && std::string(argv[i + 1]).rfind("--", 0) != 0)
+      {
+        o.frames.push_back(argv[++i]);
+      }
+      if (o.frames.empty())
+      {
+        usageError("--frames expects at least one file");
+      }
+    }
+    else if (arg == "--frames-dir")
+    {
+      if (framesGiven)
+      {
+        usageError("give --frames or --frames-dir once");
+      }
+      framesGiven = true;
+      o.frames = objFilesIn(value(i));
+    }
+    else if (arg == "--medial")
+    {
+      o.medial = value(i);
+    }
+    else if (arg == "--reference-frame")
+    {
+      o.referenceFrame = parseInteger(arg, value(i));
+    }
+    else if (arg == "--arap-weight")
+    {
+      o.parameters.arapWeight = parseNumber(arg, value(i));
+    }
+    else if (arg == "--max-iterations")
+    {
+      o.parameters.maxIterations = parseInteger(arg, value(i));
+    }
+    else if (arg == "--tolerance")
+    {
+      o.parameters.tolerance = parseNumber(arg, value(i));
+    }
+    else if (arg == "--no-radii")
+    {
+      o.parameters.optimizeRadii = false;
+    }
+    else if (arg == "--correspondence")
+    {
+      o.parameters.correspondenceRule = dmat::parseCorrespondenceRule(value(i));
+    }
+    else if (arg == "--out")
+    {
+      o.out = value(i);
+    }
+    else if (arg == "--quiet")
+    {
+      o.quiet = true;
+    }
+    else
+    {
+      usageError("unknown argument '" + arg + "'");
+    }
+  }
+  if (!framesGiven)
+  {
+    usageError("no frames: give --frames or --frames-dir");
+  }
+  if (o.medial.empty())
+  {
+    usageError("no reference medial mesh: give --medial REF.ma");
+  }
+  if (o.referenceFrame < 0 || o.referenceFrame >= static_cast<int>(o.frames.size()))
+  {
+    usageError("--reference-frame " + std::to_string(o.referenceFrame) + " is out of range (" +
+      std::to_string(o.frames.size()) + " frames)");
+  }
+  o.parameters.validate();
+  return o;
+}
+
+double median(std::vector<double> values)
+{
+  if (values.empty())
+  {
+    return 0.0;
+  }
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+void writeOutputs(const Options& o, const dmat::MedialMesh& reference,
+  const dmat::SequenceResult& result)
+{
+  std::error_code ec;
+  fs::create_directories(o.out, ec);
+  if (ec)
+  {
+    throw std::runtime_error("cannot create output folder '" + o.out + "': " + ec.message());
+  }
+  const fs::path dir(o.out);
+  const std::string csvPath = (dir / "errors.csv").string();
+  std::ofstream csv(csvPath);
+  if (!csv)
+  {
+    throw std::runtime_error("cannot write '" + csvPath + "'");
+  }
+  csv << "frame,mean,rms,max,iterations,energy\n";
+  char line[256];
+  for (const dmat::FrameResult& f : result.frames)
+  {
+    char name[32];
+    std::snprintf(name, sizeof(name), "frame_%04d.ma", f.frame);
+    dmat::writeMaFile((dir / name).string(), dmat::fittedMedialMesh(reference, f));
+    std::snprintf(line, sizeof(line), "%d,%.9g,%.9g,%.9g,%d,%.12g\n", f.frame, f.errors.mean,
+      f.errors.rms, f.errors.max, f.iterations, f.energy);
+    csv << line;
+  }
+  if (!csv)
+  {
+    throw std::runtime_error("failed writing '" + csvPath + "'");
+  }
+}
+
+int run(int argc, char** argv)
+{
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  const Options o = parseOptions(argc, argv);
+  const dmat::MedialMesh reference = dmat::readMaFile(o.medial);
+
+  double readSeconds = 0.0;
+  dmat::FrameSource source;
+  source.frameCount = static_cast<int>(o.frames.size());
+  source.load = [&](int k) {
+    const auto t0 = Clock::now();
+    dmat::TriangleSurface s = dmat::readObjFile(o.frames[k]);
+    readSeconds += std::chrono::duration<double>(Clock::now() - t0).count();
+    return s;
+  };
+  dmat::SequenceCallbacks callbacks;
+  const dmat::SequenceResult result =
+    dmat::fitSequence(source, reference, o.referenceFrame, o.parameters, callbacks);
+  if (!o.out.empty())
+  {
+    writeOutputs(o, reference, result);
+  }
+  const double total = std::chrono::duration<double>(Clock::now() - start).count();
+
+  std::vector<double> fitTimes, errorTimes;
+  for (const dmat::FrameResult& f : result.frames)
+  {
+    fitTimes.push_back(f.fitSeconds);
+    errorTimes.push_back(f.errorSeconds);
+  }
+  if (!o.quiet)
+  {
+    std::printf("reference medial mesh: %d spheres, %zu primitives; %zu vertices, %d frames, "
+                "reference frame %d, bounding-box diagonal %.6g\n",
+      reference.sphereCount(), result.primitives.size(), result.correspondences.size(),
+      source.frameCount, o.referenceFrame, result.referenceDiagonal);
+    std::printf("unfitted reference mesh on frame %d: mean %.4e rms %.4e max %.4e\n",
+      o.referenceFrame, result.unfittedReferenceErrors.mean, result.unfittedReferenceErrors.rms,
+      result.unfittedReferenceErrors.max);
+    std::printf("%6s %12s %12s %12s %6s %6s %14s %6s\n", "frame", "mean", "rms", "max", "it1",
+      "it2", "energy", "bound");
+    for (const dmat::FrameResult& f : result.frames)
+    {
+      std::printf("%6d %12.4e %12.4e %12.4e %6d %6d %14.6e %6d\n", f.frame, f.errors.mean,
+        f.errors.rms, f.errors.max, f.stage1Iterations, f.stage2Iterations, f.energy,
+        f.radiiAtBound);
+    }
+  }
+  std::printf("time_read_s %.4f\n", readSeconds);
+  std::printf("time_correspondence_s %.4f\n", result.correspondenceSeconds);
+  std::printf("time_fit_frame_median_s %.5f\n", median(fitTimes));
+  std::printf("time_error_frame_median_s %.5f\n", median(errorTimes));
+  std::printf("time_total_s %.4f\n", total);
+  return 0;
+}
+} // namespace
+
+int main(int argc, char** argv)
+{
+  try
+  {
+    return run(argc, argv);
+  }
+  catch (const std::exception& e)
+  {
+    std::fprintf(stderr, "dmat-fit: error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,345 @@
+// The whole fit: energy never rises, the known answers of METHOD.md (a capsule
+// on its envelope, rigid motions), radii positivity, warm starts in both
+// directions, progress and cancel, and bad input.
+#include "TestSupport.h"
+#include "dmat/Footprint.h"
+#include "dmat/FrameFitter.h"
+#include "dmat/MaFile.h"
+#include "dmat/ObjFile.h"
+#include "dmat/SequenceFitter.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+using namespace dmat;
+
+namespace
+{
+const Vec3 kC0(0.0, 0.0, 0.0);
+const Vec3 kC1(2.0, 0.5, 0.0);
+constexpr double kR0 = 0.6;
+constexpr double kR1 = 0.3;
+
+MedialMesh capsuleMedialMesh()
+{
+  MedialMesh m;
+  m.centers = {kC0, kC1};
+  m.radii = {kR0, kR1};
+  m.edges = {{0, 1}};
+  return m;
+}
+
+/// A bent tube: three spheres, two cones, sampled on its envelope, then
+/// deformed non-rigidly (bent further) frame by frame.
+struct Tube
+{
+  MedialMesh medial;
+  std::vector<TriangleSurface> frames;
+};
+
+Tube bendingTube(int frameCount)
+{
+  Tube t;
+  t.medial.centers = {Vec3(-1.5, 0, 0), Vec3(0, 0, 0), Vec3(1.5, 0.3, 0)};
+  t.medial.radii = {0.4, 0.5, 0.35};
+  t.medial.edges = {{0, 1}, {1, 2}};
+  // The surface: two capsule surfaces merged, without the vertices (and
+  // triangles) of each that lie inside the other, so every vertex is on the
+  // envelope of the two cones.
+  const TriangleSurface parts[2] = {
+    dmat_test::capsuleSurface(t.medial.centers[0], 0.4, t.medial.centers[1], 0.5, 8, 16),
+    dmat_test::capsuleSurface(t.medial.centers[1], 0.5, t.medial.centers[2], 0.35, 8, 16)};
+  TriangleSurface a;
+  for (int part = 0; part < 2; ++part)
+  {
+    const int other = 1 - part;
+    std::vector<int> index(parts[part].vertices.size(), -1);
+    for (std::size_t i = 0; i < parts[part].vertices.size(); ++i)
+    {
+      const Vec3& v = parts[part].vertices[i];
+      const double inside = coneFootprint(v, t.medial.centers[other], t.medial.radii[other],
+        t.medial.centers[other + 1], t.medial.radii[other + 1]).signedDistance;
+      if (inside > -1e-9)
+      {
+        index[i] = static_cast<int>(a.vertices.size());
+        a.vertices.push_back(v);
+      }
+    }
+    for (const Triangle& tri : parts[part].triangles)
+    {
+      if (index[tri[0]] >= 0 && index[tri[1]] >= 0 && index[tri[2]] >= 0)
+      {
+        a.triangles.push_back({index[tri[0]], index[tri[1]], index[tri[2]]});
+      }
+    }
+  }
+  for (int k = 0; k < frameCount; ++k)
+  {
+    TriangleSurface f = a;
+    const double bend = 0.15 * k;
+    for (Vec3& v : f.vertices)
+    {
+      if (v.x() > 0.0)
+      {
+        // Rotate the right half about the z axis through the middle sphere,
+        // more the farther out: a bend with some stretch.
+        const double angle = bend * std::min(1.0, v.x() / 1.5);
+        v = dmat_test::rotationAbout(Vec3::UnitZ(), angle) * v * (1.0 + 0.02 * k);
+      }
+    }
+    t.frames.push_back(f);
+  }
+  return t;
+}
+
+void expectNonIncreasing(const std::vector<double>& history)
+{
+  ASSERT_FALSE(history.empty());
+  for (std::size_t k = 1; k < history.size(); ++k)
+  {
+    EXPECT_LE(history[k], history[k - 1] * (1.0 + 1e-12) + 1e-300) << "step " << k;
+  }
+}
+} // namespace
+
+TEST(Fit, CapsuleOnItsEnvelopeHasZeroErrorUnderRigidMotion)
+{
+  const TriangleSurface surface = dmat_test::capsuleSurface(kC0, kR0, kC1, kR1, 10, 24);
+  const MedialMesh medial = capsuleMedialMesh();
+  std::vector<TriangleSurface> frames;
+  for (int k = 0; k < 6; ++k)
+  {
+    frames.push_back(dmat_test::movedRigidly(surface,
+      dmat_test::rotationAbout(Vec3(1.0, 2.0, -0.5), 0.25 * k), Vec3(0.3 * k, -0.1 * k, 0.05 * k)));
+  }
+  FitParameters parameters;
+  parameters.tolerance = 1e-12;
+  parameters.maxIterations = 200;
+  const SequenceResult result = fitSequence(framesInMemory(frames), medial, 0, parameters);
+  EXPECT_LT(result.unfittedReferenceErrors.max, 1e-12);
+  for (int k = 0; k < 6; ++k)
+  {
+    const FrameResult& f = result.frames[k];
+    EXPECT_LT(f.errors.max, 1e-7) << "frame " << k;
+    // The medial mesh moved with the surface, radii unchanged.
+    const Mat3 q = dmat_test::rotationAbout(Vec3(1.0, 2.0, -0.5), 0.25 * k);
+    const Vec3 b(0.3 * k, -0.1 * k, 0.05 * k);
+    EXPECT_LT((f.centers[0] - (q * kC0 + b)).norm(), 1e-6);
+    EXPECT_LT((f.centers[1] - (q * kC1 + b)).norm(), 1e-6);
+    EXPECT_NEAR(f.radii[0], kR0, 1e-6);
+    EXPECT_NEAR(f.radii[1], kR1, 1e-6);
+  }
+}
+
+TEST(Fit, EnergyNeverIncreases)
+{
+  const Tube tube = bendingTube(6);
+  const std::vector<Primitive> primitives = medialPrimitives(tube.medial);
+  FitParameters parameters;
+  parameters.tolerance = 0.0; // run every iteration of the cap
+  parameters.maxIterations = 40;
+  FrameFitter fitter(tube.medial, primitives,
+    computeCorrespondences(tube.frames[0].vertices, tube.medial, primitives,
+      CorrespondenceRule::SquaredDistance),
+    parameters);
+  const FrameFit fit = fitter.fit(tube.frames[5].vertices, tube.medial.centers, tube.medial.radii);
+  // With tolerance 0 a stage ends only when E stops decreasing at all.
+  EXPECT_GT(fit.stage1Iterations, 5);
+  EXPECT_GT(fit.stage2Iterations, 5);
+  ASSERT_EQ(fit.energyHistory.size(),
+    2u * static_cast<std::size_t>(fit.stage1Iterations + fit.stage2Iterations));
+  expectNonIncreasing(fit.energyHistory);
+  EXPECT_LT(fit.energyHistory.back(), 0.5 * fit.energyHistory.front());
+}
+
+TEST(Fit, FittingBendingTubeReducesTheErrorOfTheUnfittedMesh)
+{
+  const Tube tube = bendingTube(6);
+  const SequenceResult result = fitSequence(framesInMemory(tube.frames), tube.medial, 0, FitParameters{});
+  const std::vector<Primitive> primitives = medialPrimitives(tube.medial);
+  for (int k = 1; k < 6; ++k)
+  {
+    const ErrorStats unfitted = relativeErrorStats(
+      envelopeDistances(tube.frames[k].vertices, tube.medial.centers, tube.medial.radii, primitives),
+      result.referenceDiagonal);
+    EXPECT_LT(result.frames[k].errors.mean, 0.5 * unfitted.mean) << "frame " << k;
+    EXPECT_LT(result.frames[k].errors.max, unfitted.max) << "frame " << k;
+  }
+}
+
+TEST(Fit, RadiiStayAboveTheirBoundAndTheBoundIsReported)
+{
+  // The target shrinks to 5% of its size: the radii want to go far below 10%
+  // of their reference values.
+  const Tube tube = bendingTube(1);
+  TriangleSurface small = tube.frames[0];
+  for (Vec3& v : small.vertices)
+  {
+    v *= 0.05;
+  }
+  const std::vector<Primitive> primitives = medialPrimitives(tube.medial);
+  FitParameters parameters;
+  parameters.minRadiusRatio = 0.1;
+  parameters.arapWeight = 1e-3;
+  parameters.tolerance = 0.0;
+  parameters.maxIterations = 30;
+  FrameFitter fitter(tube.medial, primitives,
+    computeCorrespondences(tube.frames[0].vertices, tube.medial, primitives,
+      CorrespondenceRule::SquaredDistance),
+    parameters);
+  const FrameFit fit = fitter.fit(small.vertices, tube.medial.centers, tube.medial.radii);
+  expectNonIncreasing(fit.energyHistory);
+  EXPECT_GT(fit.boundedSteps, 0);
+  EXPECT_GT(fit.radiiAtBound, 0);
+  for (int l = 0; l < 3; ++l)
+  {
+    EXPECT_GE(fit.radii[l], fitter.radiusBounds()[l]);
+    EXPECT_EQ(fitter.radiusBounds()[l], 0.1 * tube.medial.radii[l]);
+  }
+}
+
+TEST(Fit, FramesAreFittedForwardsAndBackwardsFromTheReference)
+{
+  const Tube tube = bendingTube(5);
+  const int reference = 2;
+  FitParameters parameters;
+  const SequenceResult result = fitSequence(framesInMemory(tube.frames), tube.medial, reference, parameters);
+  FrameFitter fitter(tube.medial, result.primitives, result.correspondences, parameters);
+  const auto same = [&](int k, const FrameFit& fit) {
+    EXPECT_EQ(result.frames[k].centers, fit.centers) << "frame " << k;
+    EXPECT_EQ(result.frames[k].radii, fit.radii) << "frame " << k;
+  };
+  // Correspondences come from the reference frame.
+  EXPECT_EQ(result.correspondences.size(), tube.frames[reference].vertices.size());
+  same(2, fitter.fit(tube.frames[2].vertices, tube.medial.centers, tube.medial.radii));
+  same(3, fitter.fit(tube.frames[3].vertices, result.frames[2].centers, result.frames[2].radii));
+  same(4, fitter.fit(tube.frames[4].vertices, result.frames[3].centers, result.frames[3].radii));
+  same(1, fitter.fit(tube.frames[1].vertices, result.frames[2].centers, result.frames[2].radii));
+  same(0, fitter.fit(tube.frames[0].vertices, result.frames[1].centers, result.frames[1].radii));
+}
+
+TEST(Fit, ProgressReachesOneAndCancelStops)
+{
+  const Tube tube = bendingTube(4);
+  std::vector<double> fractions;
+  SequenceCallbacks callbacks;
+  callbacks.progress = [&](double f, const std::string&) { fractions.push_back(f); };
+  fitSequence(framesInMemory(tube.frames), tube.medial, 0, FitParameters{}, callbacks);
+  ASSERT_FALSE(fractions.empty());
+  EXPECT_DOUBLE_EQ(fractions.back(), 1.0);
+  for (std::size_t k = 1; k < fractions.size(); ++k)
+  {
+    EXPECT_GE(fractions[k], fractions[k - 1]);
+  }
+  int polls = 0;
+  callbacks.cancelled = [&]() { return ++polls > 3; };
+  EXPECT_THROW(fitSequence(framesInMemory(tube.frames), tube.medial, 0, FitParameters{}, callbacks),
+    FitCancelled);
+}
+
+TEST(Fit, BadInputGetsAClearError)
+{
+  const Tube tube = bendingTube(3);
+  const auto expectError = [&](std::vector<TriangleSurface> frames, const MedialMesh& medial,
+                             int reference, const FitParameters& parameters, const std::string& phrase) {
+    try
+    {
+      fitSequence(framesInMemory(frames), medial, reference, parameters);
+      ADD_FAILURE() << "expected an error mentioning '" << phrase << "'";
+    }
+    catch (const std::invalid_argument& e)
+    {
+      EXPECT_NE(std::string(e.what()).find(phrase), std::string::npos) << e.what();
+    }
+  };
+  const FitParameters ok;
+  {
+    auto frames = tube.frames;
+    frames[2].vertices.pop_back();
+    expectError(frames, tube.medial, 0, ok, "frame 2 has");
+  }
+  {
+    auto frames = tube.frames;
+    std::swap(frames[1].triangles[0][0], frames[1].triangles[0][1]);
+    expectError(frames, tube.medial, 0, ok, "frame 1 has different triangles");
+  }
+  {
+    auto frames = tube.frames;
+    frames[2].vertices[7].x() = std::numeric_limits<double>::quiet_NaN();
+    expectError(frames, tube.medial, 0, ok, "frame 2: vertex 7 is not finite");
+  }
+  {
+    auto frames = tube.frames;
+    frames[0].vertices.clear();
+    expectError(frames, tube.medial, 0, ok, "frame 0 has no vertices");
+  }
+  expectError({}, tube.medial, 0, ok, "no frames");
+  expectError(tube.frames, tube.medial, 3, ok, "reference frame 3 is out of range");
+  expectError(tube.frames, tube.medial, -1, ok, "reference frame -1 is out of range");
+  {
+    MedialMesh bad = tube.medial;
+    bad.radii[1] = -0.1;
+    expectError(tube.frames, bad, 0, ok, "non-positive radius");
+  }
+  {
+    FitParameters p;
+    p.arapWeight = 0.0;
+    expectError(tube.frames, tube.medial, 0, p, "ARAP weight must be positive");
+  }
+  {
+    FitParameters p;
+    p.maxIterations = 0;
+    expectError(tube.frames, tube.medial, 0, p, "max iterations");
+  }
+  {
+    FitParameters p;
+    p.tolerance = -1.0;
+    expectError(tube.frames, tube.medial, 0, p, "tolerance");
+  }
+  {
+    FitParameters p;
+    p.minRadiusRatio = 1.5;
+    expectError(tube.frames, tube.medial, 0, p, "minimum radius ratio");
+  }
+}
+
+TEST(Fit, RigidMotionOfTheHorseGivesTheReferenceFramesFitInEveryFrame)
+{
+  DMAT_REQUIRE_SHARED_DATA();
+  const TriangleSurface surface = readObjFile(dmat_test::sharedDataPath("horse-gallop/0001.obj"));
+  const MedialMesh medial =
+    readMaFile(dmat_test::sharedDataPath("medial/horse-gallop_0001_qmat_n200.ma"));
+  std::vector<TriangleSurface> frames{surface};
+  std::vector<Mat3> rotations{Mat3::Identity()};
+  std::vector<Vec3> translations{Vec3::Zero()};
+  for (int k = 1; k < 4; ++k)
+  {
+    rotations.push_back(dmat_test::rotationAbout(Vec3(0.2, 1.0, 0.3), 0.2 * k));
+    translations.push_back(Vec3(0.1 * k, 0.05 * k, -0.2 * k));
+    frames.push_back(dmat_test::movedRigidly(surface, rotations.back(), translations.back()));
+  }
+  FitParameters parameters;
+  parameters.tolerance = 1e-10;
+  parameters.maxIterations = 500;
+  const SequenceResult result = fitSequence(framesInMemory(frames), medial, 0, parameters);
+  const double diagonal = result.referenceDiagonal;
+  const FrameResult& first = result.frames[0];
+  for (int k = 1; k < 4; ++k)
+  {
+    const FrameResult& f = result.frames[k];
+    double worstCenter = 0.0;
+    double worstRadius = 0.0;
+    for (int l = 0; l < medial.sphereCount(); ++l)
+    {
+      worstCenter = std::max(worstCenter,
+        (f.centers[l] - (rotations[k] * first.centers[l] + translations[k])).norm());
+      worstRadius = std::max(worstRadius, std::abs(f.radii[l] - first.radii[l]));
+    }
+    EXPECT_LT(worstCenter / diagonal, 1e-5) << "frame " << k;
+    EXPECT_LT(worstRadius / diagonal, 1e-5) << "frame " << k;
+    EXPECT_NEAR(f.errors.mean, first.errors.mean, 1e-6) << "frame " << k;
+    EXPECT_NEAR(f.errors.max, first.errors.max, 1e-5) << "frame " << k;
+  }
+}
