@@ -1,7 +1,15 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+add_library(dmat_test_support STATIC Solver/TestSupport.cpp)
+target_link_libraries(dmat_test_support PUBLIC dmat_solver GTest::gtest)
+target_include_directories(dmat_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/Solver)
+target_compile_definitions(dmat_test_support PUBLIC
+  DMAT_SHARED_DATA_DIR="${DMAT_SHARED_DATA_DIR}"
+  DMAT_BINARY_DIR="${PROJECT_BINARY_DIR}")
+
 # One GoogleTest executable per Solver area; each registers its cases with ctest.
+# The command-line test runs dmat-fit, so it depends on it.
 set(DMAT_SOLVER_TESTS
   test_medial_mesh
   test_io
@@ -14,12 +22,12 @@ set(DMAT_SOLVER_TESTS
   test_dmat_fit_cli
 )
 foreach(test_name IN LISTS DMAT_SOLVER_TESTS)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/Solver/${test_name}.cpp)
-    add_executable(${test_name} Solver/${test_name}.cpp Solver/TestSupport.cpp)
-    target_link_libraries(${test_name} PRIVATE dmat_solver GTest::gtest GTest::gtest_main)
-    target_compile_definitions(${test_name} PRIVATE
-      DMAT_SHARED_DATA_DIR="${DMAT_SHARED_DATA_DIR}"
-      DMAT_BINARY_DIR="${PROJECT_BINARY_DIR}")
-    gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60)
-  endif()
+  add_executable(${test_name} Solver/${test_name}.cpp)
+  target_link_libraries(${test_name} PRIVATE dmat_test_support GTest::gtest_main)
+  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# Benchmarks (not tests): run by hand, see README "Performance".
+add_executable(dmat-bench-fit Benchmarks/bench_fit.cpp)
+target_link_libraries(dmat-bench-fit PRIVATE dmat_solver)
+add_dependencies(test_dmat_fit_cli dmat-fit)

@@ -106,7 +106,10 @@ Footprint coneFootprint(const Vec3& v, const Vec3& c0, double r0, const Vec3& c1
   // Eq. (4)-(5): w points from the axis to v).
   const Vec3 rel = v - c0;
   const double s = rel.dot(dc);
-  const Vec3 radial = rel - s * dc;
+  Vec3 radial = rel - s * dc;
+  // Re-orthogonalise: near the axis the rounding error along dc would
+  // otherwise dominate w, and n would be neither unit nor satisfy Eq. (3).
+  radial -= radial.dot(dc) * dc;
   const double h = radial.norm();
   const Vec3 w = h > kDegenerateLength * scale ? Vec3(radial / h) : anyPerpendicular(dc);
   const double sqrtTerm = std::sqrt(1.0 - dr * dr);
@@ -146,14 +149,10 @@ Footprint slabFootprint(const Vec3& v, const Vec3& c0, double r0, const Vec3& c1
     return bestBoundaryCone(v, c0, r0, c1, r1, c2, r2);
   }
   const Vec3 normal = cross / area2;
-  // In-plane gradient g of the affine radius: g.e1 = r1 - r0, g.e2 = r2 - r0.
-  const double g11 = e1.dot(e1);
-  const double g12 = e1.dot(e2);
-  const double g22 = e2.dot(e2);
-  const double det = g11 * g22 - g12 * g12;
-  const double alpha = ((r1 - r0) * g22 - (r2 - r0) * g12) / det;
-  const double beta = ((r2 - r0) * g11 - (r1 - r0) * g12) / det;
-  const Vec3 g = alpha * e1 + beta * e2;
+  // In-plane gradient g of the affine radius: g.e1 = r1 - r0, g.e2 = r2 - r0,
+  // g.N = 0. Written with cross products (dual basis) rather than the Gram
+  // determinant, which squares the conditioning of thin triangles.
+  const Vec3 g = ((r1 - r0) * e2.cross(normal) + (r2 - r0) * normal.cross(e1)) / area2;
   const double g2 = g.squaredNorm();
   if (g2 >= 1.0 - kTangentSlack)
   {
@@ -167,10 +166,8 @@ Footprint slabFootprint(const Vec3& v, const Vec3& c0, double r0, const Vec3& c1
   const Vec3 x = q + (std::abs(z) / sqrtTerm) * g;
   // Barycentric coordinates of x in the triangle (c0, c1, c2).
   const Vec3 rel = x - c0;
-  const double d1 = rel.dot(e1);
-  const double d2 = rel.dot(e2);
-  const double b1 = (g22 * d1 - g12 * d2) / det;
-  const double b2 = (g11 * d2 - g12 * d1) / det;
+  const double b1 = rel.cross(e2).dot(normal) / area2;
+  const double b2 = e1.cross(rel).dot(normal) / area2;
   const double b0 = 1.0 - b1 - b2;
   if (!(b0 > 0.0 && b1 > 0.0 && b2 > 0.0))
   {
