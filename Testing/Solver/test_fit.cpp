@@ -12,6 +12,9 @@
 
 #include <cmath>
 #include <limits>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 using namespace dmat;
 
@@ -342,4 +345,51 @@ TEST(Fit, RigidMotionOfTheHorseGivesTheReferenceFramesFitInEveryFrame)
     EXPECT_NEAR(f.errors.mean, first.errors.mean, 1e-6) << "frame " << k;
     EXPECT_NEAR(f.errors.max, first.errors.max, 1e-5) << "frame " << k;
   }
+}
+
+TEST(Fit, TheSequenceDoesNotDependOnTheThreadCount)
+{
+#ifndef _OPENMP
+  GTEST_SKIP() << "built without OpenMP";
+#else
+  const Tube tube = bendingTube(4);
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const SequenceResult one = fitSequence(framesInMemory(tube.frames), tube.medial, 1, FitParameters{});
+  omp_set_num_threads(2);
+  const SequenceResult two = fitSequence(framesInMemory(tube.frames), tube.medial, 1, FitParameters{});
+  omp_set_num_threads(threads);
+  for (int k = 0; k < 4; ++k)
+  {
+    EXPECT_EQ(one.frames[k].centers, two.frames[k].centers);
+    EXPECT_EQ(one.frames[k].radii, two.frames[k].radii);
+    EXPECT_EQ(one.frames[k].vertexErrors, two.frames[k].vertexErrors);
+    EXPECT_EQ(one.frames[k].energy, two.frames[k].energy);
+  }
+#endif
+}
+
+TEST(Fit, AVeryLargeArapWeightMovesEachPrimitiveRigidly)
+{
+  // With w -> infinity W_j dominates: each primitive's spheres keep their
+  // reference distances, while with w = 1 the stretched tube stretches them.
+  const Tube tube = bendingTube(6);
+  const auto edgeStretch = [&](double weight) {
+    FitParameters p;
+    p.arapWeight = weight;
+    p.maxIterations = 200;
+    const SequenceResult r = fitSequence(framesInMemory(tube.frames), tube.medial, 0, p);
+    double worst = 0.0;
+    for (const Edge& e : tube.medial.edges)
+    {
+      const double rest = (tube.medial.centers[e[0]] - tube.medial.centers[e[1]]).norm();
+      const double now = (r.frames[5].centers[e[0]] - r.frames[5].centers[e[1]]).norm();
+      worst = std::max(worst, std::abs(now - rest) / rest);
+    }
+    return worst;
+  };
+  const double loose = edgeStretch(1.0);
+  const double rigid = edgeStretch(1e6);
+  EXPECT_GT(loose, 0.02);
+  EXPECT_LT(rigid, 1e-4);
 }
