@@ -21,14 +21,20 @@ std::string sharedDataPath(const std::string& relative)
   return (std::filesystem::path(sharedDataDir()) / relative).string();
 }
 
-std::string makeTempDir(const std::string& name)
+TempDir::TempDir(const std::string& name)
 {
   std::random_device rd;
   const auto dir = std::filesystem::temp_directory_path() /
     ("dmat-test-" + name + "-" + std::to_string(rd()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
-  return dir.string();
+  path_ = dir.string();
+}
+
+TempDir::~TempDir()
+{
+  std::error_code ec;
+  std::filesystem::remove_all(path_, ec);
 }
 } // namespace dmat_test
 

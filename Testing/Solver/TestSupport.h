@@ -15,8 +15,20 @@ std::string sharedDataDir();
 /// Path under sharedDataDir(), e.g. sharedDataPath("horse-gallop/0001.obj").
 std::string sharedDataPath(const std::string& relative);
 
-/// A fresh empty temporary directory for one test.
-std::string makeTempDir(const std::string& name);
+/// A fresh empty temporary directory, removed with everything in it when the
+/// object goes out of scope.
+class TempDir
+{
+public:
+  explicit TempDir(const std::string& name);
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::string& path() const { return path_; }
+
+private:
+  std::string path_;
+};
 } // namespace dmat_test
 
 #define DMAT_REQUIRE_SHARED_DATA()                                                         \

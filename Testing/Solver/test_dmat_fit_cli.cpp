@@ -44,9 +44,8 @@ CommandResult runFit(const std::string& arguments)
 
 /// Three capsule frames (moved rigidly) as OBJ files named so that string
 /// order and numeric order differ, plus the capsule's .ma in frame 1's pose.
-std::string writeCapsuleSequence()
+void writeCapsuleSequence(const std::string& dir)
 {
-  const std::string dir = dmat_test::makeTempDir("cli");
   const TriangleSurface s = dmat_test::capsuleSurface(Vec3(0, 0, 0), 0.5, Vec3(2, 0, 0), 0.3, 6, 12);
   const char* names[] = {"f9.obj", "f10.obj", "f11.obj"};
   for (int k = 0; k < 3; ++k)
@@ -60,7 +59,6 @@ std::string writeCapsuleSequence()
   m.radii = {0.5, 0.3};
   m.edges = {{0, 1}};
   writeMaFile(dir + "/capsule.ma", m);
-  return dir;
 }
 
 int lineCount(const std::string& text)
@@ -76,7 +74,9 @@ int lineCount(const std::string& text)
 
 TEST(DmatFitCli, WritesEveryFrameAndTheErrorTable)
 {
-  const std::string dir = writeCapsuleSequence();
+  const dmat_test::TempDir tmp("cli");
+  const std::string dir = tmp.path();
+  writeCapsuleSequence(dir);
   const CommandResult run = runFit("--frames-dir " + dir + " --medial " + dir + "/capsule.ma --reference-frame 1 --tolerance 1e-12 --max-iterations 200 --out " + dir + "/out");
   ASSERT_EQ(run.status, 0) << run.output;
   for (const char* key : {"time_correspondence_s ", "time_fit_frame_median_s ",
@@ -108,12 +108,13 @@ TEST(DmatFitCli, WritesEveryFrameAndTheErrorTable)
   EXPECT_LT((last.centers[0] - Vec3(0.2, 0, 0)).norm(), 1e-6);
   EXPECT_TRUE(std::filesystem::exists(dir + "/out/frame_0000.ma"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/out/frame_0001.ma"));
-  std::filesystem::remove_all(dir);
 }
 
 TEST(DmatFitCli, BadArgumentsGiveAOneLineErrorAndANonZeroExit)
 {
-  const std::string dir = writeCapsuleSequence();
+  const dmat_test::TempDir tmp("cli");
+  const std::string dir = tmp.path();
+  writeCapsuleSequence(dir);
   const std::string ma = " --medial " + dir + "/capsule.ma";
   std::ofstream(dir + "/broken.ma") << "2 1 0\nv 0 0 0 1\nv 1 0 0 x\ne 0 1\n";
   const std::pair<std::string, std::string> cases[] = {
@@ -138,5 +139,4 @@ TEST(DmatFitCli, BadArgumentsGiveAOneLineErrorAndANonZeroExit)
     EXPECT_EQ(run.output.rfind("dmat-fit: error: ", 0), 0u) << run.output;
     EXPECT_NE(run.output.find(phrase), std::string::npos) << arguments << "\n" << run.output;
   }
-  std::filesystem::remove_all(dir);
 }

@@ -149,7 +149,8 @@ TEST(MaFile, FileRoundTripThroughDisk)
   mesh.centers = {Vec3(0.1, 0.2, 0.3), Vec3(1.0 / 7.0, 2.0, 3.0)};
   mesh.radii = {0.25, 1.0 / 3.0};
   mesh.edges = {Edge{0, 1}};
-  const std::string path = dmat_test::makeTempDir("ma-file") + "/mesh.ma";
+  const dmat_test::TempDir tmp("ma-file");
+  const std::string path = tmp.path() + "/mesh.ma";
   dmat::writeMaFile(path, mesh);
   expectSameMesh(mesh, dmat::readMaFile(path));
 }
@@ -159,7 +160,8 @@ TEST(MaFile, WriteToUnwritablePathThrows)
   MedialMesh mesh;
   mesh.centers = {Vec3(0, 0, 0)};
   mesh.radii = {1.0};
-  const std::string dir = dmat_test::makeTempDir("ma-unwritable");
+  const dmat_test::TempDir tmp("ma-unwritable");
+  const std::string dir = tmp.path();
   EXPECT_THROW(dmat::writeMaFile(dir + "/no/such/dir/mesh.ma", mesh), std::runtime_error);
 }
 
@@ -332,7 +334,8 @@ TEST(MaFileErrors, EmptyMeshFailsValidation)
 
 TEST(MaFileErrors, MissingFile)
 {
-  const std::string path = dmat_test::makeTempDir("ma-missing") + "/absent.ma";
+  const dmat_test::TempDir tmp("ma-missing");
+  const std::string path = tmp.path() + "/absent.ma";
   try
   {
     dmat::readMaFile(path);
@@ -401,7 +404,8 @@ TEST(ObjFile, WriteReadRoundTripIsExact)
   surface.vertices = {Vec3(0.1 + 0.2, 1e-300, -1.0 / 3.0),
     Vec3(std::nextafter(1.0, 2.0), 4.9406564584124654e-324, -1e300), Vec3(1.0 / 7.0, 0, 2)};
   surface.triangles = {Triangle{0, 1, 2}, Triangle{2, 1, 0}};
-  const std::string path = dmat_test::makeTempDir("obj-roundtrip") + "/s.obj";
+  const dmat_test::TempDir tmp("obj-roundtrip");
+  const std::string path = tmp.path() + "/s.obj";
   dmat::writeObjFile(path, surface);
   const TriangleSurface back = dmat::readObjFile(path);
   ASSERT_EQ(back.vertices.size(), surface.vertices.size());
@@ -418,7 +422,8 @@ TEST(ObjFile, WriteToUnwritablePathThrows)
 {
   TriangleSurface surface;
   surface.vertices = {Vec3(0, 0, 0)};
-  const std::string dir = dmat_test::makeTempDir("obj-unwritable");
+  const dmat_test::TempDir tmp("obj-unwritable");
+  const std::string dir = tmp.path();
   EXPECT_THROW(dmat::writeObjFile(dir + "/no/such/dir/s.obj", surface), std::runtime_error);
 }
 
@@ -465,7 +470,8 @@ TEST(ObjFile, ReadsEveryHorseGallopFrameInOrder)
 
 TEST(ObjFileErrors, MissingFile)
 {
-  const std::string path = dmat_test::makeTempDir("obj-missing") + "/absent.obj";
+  const dmat_test::TempDir tmp("obj-missing");
+  const std::string path = tmp.path() + "/absent.obj";
   try
   {
     dmat::readObjFile(path);
