@@ -67,12 +67,127 @@ MedialMesh fittedMedialMesh(const MedialMesh& reference, const FrameResult& fram
   return mesh;
 }
 
+SequenceFit::SequenceFit(const MedialMesh& reference, const TriangleSurface& referenceSurface,
+  int referenceFrame, int frameCount, const FitParameters& parameters)
+  : reference_(reference)
+  , referenceVertexCount_(referenceSurface.vertices.size())
+  , referenceTriangles_(referenceSurface.triangles)
+{
+  parameters.validate();
+  validateMedialMesh(reference_);
+  if (frameCount < 1)
+  {
+    throw std::invalid_argument("the sequence has no frames");
+  }
+  if (referenceFrame < 0 || referenceFrame >= frameCount)
+  {
+    throw std::invalid_argument("reference frame " + std::to_string(referenceFrame) +
+      " is out of range (the sequence has " + std::to_string(frameCount) + " frames)");
+  }
+  validateTriangleSurface(referenceSurface, frameName(referenceFrame));
+  result_.referenceFrame = referenceFrame;
+  result_.referenceDiagonal = boundingBoxDiagonal(referenceSurface.vertices);
+  if (!(result_.referenceDiagonal > 0.0))
+  {
+    throw std::invalid_argument("the reference frame's bounding box is a point");
+  }
+
+  const auto correspondenceStart = Clock::now();
+  result_.primitives = medialPrimitives(reference_);
+  result_.correspondences = computeCorrespondences(
+    referenceSurface.vertices, reference_, result_.primitives, parameters.correspondenceRule);
+  result_.correspondenceSeconds = secondsSince(correspondenceStart);
+  // The correspondence of each vertex is a good first guess of the primitive
+  // nearest to it in every frame, which speeds the envelope queries up.
+  hints_.resize(result_.correspondences.size());
+  for (std::size_t i = 0; i < hints_.size(); ++i)
+  {
+    hints_[i] = result_.correspondences[i].primitive;
+  }
+  // The unfitted reference mesh on its own frame, reported beside the fit.
+  result_.unfittedReferenceErrors = relativeErrorStats(
+    envelopeDistances(referenceSurface.vertices, reference_.centers, reference_.radii,
+      result_.primitives, hints_),
+    result_.referenceDiagonal);
+  fitter_ = std::make_unique<FrameFitter>(
+    reference_, result_.primitives, result_.correspondences, parameters);
+  result_.frames.resize(frameCount);
+}
+
+SequenceFit::~SequenceFit() = default;
+
+std::vector<int> SequenceFit::frameOrder() const
+{
+  std::vector<int> order;
+  const int count = static_cast<int>(result_.frames.size());
+  for (int k = result_.referenceFrame; k < count; ++k)
+  {
+    order.push_back(k);
+  }
+  for (int k = result_.referenceFrame - 1; k >= 0; --k)
+  {
+    order.push_back(k);
+  }
+  return order;
+}
+
+const FrameResult& SequenceFit::fitFrame(
+  int k, const TriangleSurface& surface, const std::function<bool()>& cancelled)
+{
+  const int count = static_cast<int>(result_.frames.size());
+  if (k < 0 || k >= count)
+  {
+    throw std::invalid_argument(frameName(k) + " is out of range");
+  }
+  if (surface.vertices.size() != referenceVertexCount_)
+  {
+    throw std::invalid_argument(frameName(k) + " has " + std::to_string(surface.vertices.size()) +
+      " vertices, the reference frame " + std::to_string(referenceVertexCount_));
+  }
+  if (surface.triangles != referenceTriangles_)
+  {
+    throw std::invalid_argument(frameName(k) + " has different triangles from the reference frame");
+  }
+  validateTriangleSurface(surface, frameName(k));
+  // The reference frame starts from the reference medial mesh itself; every
+  // other frame from its neighbour towards the reference frame.
+  const int reference = result_.referenceFrame;
+  const int neighbour = k > reference ? k - 1 : k + 1;
+  if (k != reference && !isFitted(neighbour))
+  {
+    throw std::logic_error(frameName(k) + " is fitted before " + frameName(neighbour));
+  }
+  const std::vector<Vec3>& centers =
+    k == reference ? reference_.centers : result_.frames[neighbour].centers;
+  const std::vector<double>& radii =
+    k == reference ? reference_.radii : result_.frames[neighbour].radii;
+
+  FrameResult out;
+  out.frame = k;
+  const auto fitStart = Clock::now();
+  FrameFit fit = fitter_->fit(surface.vertices, centers, radii, cancelled);
+  out.fitSeconds = secondsSince(fitStart);
+  const auto errorStart = Clock::now();
+  out.vertexErrors =
+    envelopeDistances(surface.vertices, fit.centers, fit.radii, result_.primitives, hints_);
+  out.errors = relativeErrorStats(out.vertexErrors, result_.referenceDiagonal);
+  out.errorSeconds = secondsSince(errorStart);
+  out.centers = std::move(fit.centers);
+  out.radii = std::move(fit.radii);
+  out.stage1Iterations = fit.stage1Iterations;
+  out.stage2Iterations = fit.stage2Iterations;
+  out.iterations = fit.stage1Iterations + fit.stage2Iterations;
+  out.energy = fit.energy;
+  out.boundedSteps = fit.boundedSteps;
+  out.radiiAtBound = fit.radiiAtBound;
+  result_.frames[k] = std::move(out);
+  return result_.frames[k];
+}
+
 SequenceResult fitSequence(const FrameSource& frames, const MedialMesh& reference,
   int referenceFrame, const FitParameters& parameters, const SequenceCallbacks& callbacks)
 {
   const auto start = Clock::now();
-  parameters.validate();
-  validateMedialMesh(reference);
   if (frames.frameCount < 1 || !frames.load)
   {
     throw std::invalid_argument("the sequence has no frames");
@@ -89,91 +204,29 @@ SequenceResult fitSequence(const FrameSource& frames, const MedialMesh& referenc
       callbacks.progress(fraction, message);
     }
   };
-
-  SequenceResult result;
-  result.referenceFrame = referenceFrame;
-  const TriangleSurface referenceSurface = frames.load(referenceFrame);
-  validateTriangleSurface(referenceSurface, frameName(referenceFrame));
-  result.referenceDiagonal = boundingBoxDiagonal(referenceSurface.vertices);
-  if (!(result.referenceDiagonal > 0.0))
-  {
-    throw std::invalid_argument("the reference frame's bounding box is a point");
-  }
-
   progress(0.0, "correspondences");
-  const auto correspondenceStart = Clock::now();
-  result.primitives = medialPrimitives(reference);
-  result.correspondences = computeCorrespondences(
-    referenceSurface.vertices, reference, result.primitives, parameters.correspondenceRule);
-  result.correspondenceSeconds = secondsSince(correspondenceStart);
-  // The correspondence of each vertex is a good first guess of the primitive
-  // nearest to it in every frame, which speeds the envelope queries up.
-  std::vector<int> hints(result.correspondences.size());
-  for (std::size_t i = 0; i < hints.size(); ++i)
+  const TriangleSurface referenceSurface = frames.load(referenceFrame);
+  SequenceFit fit(reference, referenceSurface, referenceFrame, frames.frameCount, parameters);
+  const std::vector<int> order = fit.frameOrder();
+  for (std::size_t n = 0; n < order.size(); ++n)
   {
-    hints[i] = result.correspondences[i].primitive;
-  }
-  // The unfitted reference mesh on its own frame, reported beside the fit.
-  result.unfittedReferenceErrors = relativeErrorStats(
-    envelopeDistances(referenceSurface.vertices, reference.centers, reference.radii,
-      result.primitives, hints),
-    result.referenceDiagonal);
-
-  FrameFitter fitter(reference, result.primitives, result.correspondences, parameters);
-
-  result.frames.resize(frames.frameCount);
-  int done = 0;
-  const auto fitOne = [&](int k, const TriangleSurface& surface, const std::vector<Vec3>& centers,
-                        const std::vector<double>& radii) {
-    if (surface.vertices.size() != referenceSurface.vertices.size())
+    const int k = order[n];
+    // The reference frame's surface was loaded for the correspondences.
+    if (k == referenceFrame)
     {
-      throw std::invalid_argument(frameName(k) + " has " +
-        std::to_string(surface.vertices.size()) + " vertices, the reference frame " +
-        std::to_string(referenceSurface.vertices.size()));
+      fit.fitFrame(k, referenceSurface, cancelled);
     }
-    if (surface.triangles != referenceSurface.triangles)
+    else
     {
-      throw std::invalid_argument(
-        frameName(k) + " has different triangles from the reference frame");
+      fit.fitFrame(k, frames.load(k), cancelled);
     }
-    validateTriangleSurface(surface, frameName(k));
-    FrameResult& out = result.frames[k];
-    out.frame = k;
-    const auto fitStart = Clock::now();
-    FrameFit fit = fitter.fit(surface.vertices, centers, radii, cancelled);
-    out.fitSeconds = secondsSince(fitStart);
-    const auto errorStart = Clock::now();
-    out.vertexErrors =
-      envelopeDistances(surface.vertices, fit.centers, fit.radii, result.primitives, hints);
-    out.errors = relativeErrorStats(out.vertexErrors, result.referenceDiagonal);
-    out.errorSeconds = secondsSince(errorStart);
-    out.centers = std::move(fit.centers);
-    out.radii = std::move(fit.radii);
-    out.stage1Iterations = fit.stage1Iterations;
-    out.stage2Iterations = fit.stage2Iterations;
-    out.iterations = fit.stage1Iterations + fit.stage2Iterations;
-    out.energy = fit.energy;
-    out.boundedSteps = fit.boundedSteps;
-    out.radiiAtBound = fit.radiiAtBound;
-    ++done;
-    progress(static_cast<double>(done) / frames.frameCount, frameName(k) + " fitted");
+    progress(static_cast<double>(n + 1) / order.size(), frameName(k) + " fitted");
     if (cancelled())
     {
       throw FitCancelled();
     }
-  };
-
-  // The reference frame starts from the reference medial mesh itself; every
-  // other frame from its neighbour towards the reference frame.
-  fitOne(referenceFrame, referenceSurface, reference.centers, reference.radii);
-  for (int k = referenceFrame + 1; k < frames.frameCount; ++k)
-  {
-    fitOne(k, frames.load(k), result.frames[k - 1].centers, result.frames[k - 1].radii);
   }
-  for (int k = referenceFrame - 1; k >= 0; --k)
-  {
-    fitOne(k, frames.load(k), result.frames[k + 1].centers, result.frames[k + 1].radii);
-  }
+  SequenceResult result = fit.takeResult();
   result.totalSeconds = secondsSince(start);
   return result;
 }

@@ -8,6 +8,7 @@
 #include "dmat/ReconstructionError.h"
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -69,8 +70,45 @@ struct SequenceCallbacks
 /// indices in range. Throws std::invalid_argument starting with `what`.
 void validateTriangleSurface(const TriangleSurface& surface, const std::string& what);
 
-/// Fits the whole sequence. Throws std::invalid_argument for bad input (the
-/// message names the frame), FitCancelled when cancelled.
+/// The sequence fit one frame at a time, for callers that bring the frames
+/// themselves (a VTK pipeline delivers one time step per pass): construct it
+/// with the reference frame, then call fitFrame for every frame in
+/// frameOrder(). Each frame warm-starts from its neighbour towards the
+/// reference frame, which must therefore be fitted before it.
+class SequenceFit
+{
+public:
+  /// Validates everything and computes the correspondences. Throws
+  /// std::invalid_argument for bad input.
+  SequenceFit(const MedialMesh& reference, const TriangleSurface& referenceSurface,
+    int referenceFrame, int frameCount, const FitParameters& parameters);
+  ~SequenceFit();
+
+  /// The reference frame, then the later frames ascending, then the earlier
+  /// frames descending.
+  std::vector<int> frameOrder() const;
+
+  /// Fits frame k (its surface must have the reference frame's vertex count
+  /// and triangles; the error names the frame). `cancelled` is polled every
+  /// iteration (FitCancelled).
+  const FrameResult& fitFrame(int k, const TriangleSurface& surface,
+    const std::function<bool()>& cancelled = {});
+
+  bool isFitted(int k) const { return result_.frames.at(k).frame >= 0; }
+  const SequenceResult& result() const { return result_; }
+  SequenceResult takeResult() { return std::move(result_); }
+
+private:
+  MedialMesh reference_;
+  std::size_t referenceVertexCount_ = 0;
+  std::vector<Triangle> referenceTriangles_;
+  std::vector<int> hints_;
+  std::unique_ptr<FrameFitter> fitter_;
+  SequenceResult result_;
+};
+
+/// Fits the whole sequence with a SequenceFit. Throws std::invalid_argument
+/// for bad input (the message names the frame), FitCancelled when cancelled.
 SequenceResult fitSequence(const FrameSource& frames, const MedialMesh& reference,
   int referenceFrame, const FitParameters& parameters, const SequenceCallbacks& callbacks = {});
 
