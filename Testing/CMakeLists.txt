@@ -31,3 +31,8 @@ endforeach()
 add_executable(dmat-bench-fit Benchmarks/bench_fit.cpp)
 target_link_libraries(dmat-bench-fit PRIVATE dmat_solver)
 add_dependencies(test_dmat_fit_cli dmat-fit)
+
+# The plugin's pvpython tests, where the plugin is built.
+if(TARGET DeformableMedialAxis)
+  add_subdirectory(Filters)
+endif()

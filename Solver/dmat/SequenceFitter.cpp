@@ -116,19 +116,23 @@ SequenceFit::SequenceFit(const MedialMesh& reference, const TriangleSurface& ref
 
 SequenceFit::~SequenceFit() = default;
 
-std::vector<int> SequenceFit::frameOrder() const
+std::vector<int> fitOrder(int referenceFrame, int frameCount)
 {
   std::vector<int> order;
-  const int count = static_cast<int>(result_.frames.size());
-  for (int k = result_.referenceFrame; k < count; ++k)
+  for (int k = referenceFrame; k < frameCount; ++k)
   {
     order.push_back(k);
   }
-  for (int k = result_.referenceFrame - 1; k >= 0; --k)
+  for (int k = referenceFrame - 1; k >= 0; --k)
   {
     order.push_back(k);
   }
   return order;
+}
+
+std::vector<int> SequenceFit::frameOrder() const
+{
+  return fitOrder(result_.referenceFrame, static_cast<int>(result_.frames.size()));
 }
 
 const FrameResult& SequenceFit::fitFrame(

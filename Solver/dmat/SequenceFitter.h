@@ -70,6 +70,10 @@ struct SequenceCallbacks
 /// indices in range. Throws std::invalid_argument starting with `what`.
 void validateTriangleSurface(const TriangleSurface& surface, const std::string& what);
 
+/// The order frames are fitted in: the reference frame, then the later frames
+/// ascending, then the earlier frames descending.
+std::vector<int> fitOrder(int referenceFrame, int frameCount);
+
 /// The sequence fit one frame at a time, for callers that bring the frames
 /// themselves (a VTK pipeline delivers one time step per pass): construct it
 /// with the reference frame, then call fitFrame for every frame in
@@ -84,8 +88,7 @@ public:
     int referenceFrame, int frameCount, const FitParameters& parameters);
   ~SequenceFit();
 
-  /// The reference frame, then the later frames ascending, then the earlier
-  /// frames descending.
+  /// fitOrder(reference frame, frame count).
   std::vector<int> frameOrder() const;
 
   /// Fits frame k (its surface must have the reference frame's vertex count

@@ -1,0 +1,16 @@
+# The VTK module over the solver: conversion between vtkPolyData and the
+# solver's types, time handling, readers and writers.
+set(classes
+  vtkDeformableMedialMesh
+  vtkMedialAxisTransform
+  vtkMedialMeshEnvelope
+  vtkMedialMeshReader
+  vtkMedialMeshWriter
+  vtkTriangleOBJReader
+)
+vtk_module_add_module(DMAT::Filters
+  FORCE_STATIC # built into the plugin library: one .so to load
+  CLASSES ${classes}
+  SOURCES dmatVTKConversion.cxx
+  PRIVATE_HEADERS dmatVTKConversion.h)
+vtk_module_link(DMAT::Filters PRIVATE dmat_solver)

@@ -1,0 +1,36 @@
+#ifndef vtkMedialAxisTransform_h
+#define vtkMedialAxisTransform_h
+// Surface -> medial mesh with NumberOfSpheres spheres, at the current time.
+// The static medial axis transform is the solver's next piece of work (issue
+// "Reference medial axis transform"); until it lands this filter reports that
+// it is not available, and produces an empty output.
+
+#include "dmatFiltersModule.h"
+
+#include <vtkPolyDataAlgorithm.h>
+
+class DMATFILTERS_EXPORT vtkMedialAxisTransform : public vtkPolyDataAlgorithm
+{
+public:
+  static vtkMedialAxisTransform* New();
+  vtkTypeMacro(vtkMedialAxisTransform, vtkPolyDataAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// Target number of medial spheres, >= 2 (default 200).
+  vtkSetClampMacro(NumberOfSpheres, int, 2, 100000);
+  vtkGetMacro(NumberOfSpheres, int);
+
+protected:
+  vtkMedialAxisTransform() = default;
+  ~vtkMedialAxisTransform() override = default;
+
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+private:
+  vtkMedialAxisTransform(const vtkMedialAxisTransform&) = delete;
+  void operator=(const vtkMedialAxisTransform&) = delete;
+
+  int NumberOfSpheres = 200;
+};
+
+#endif

@@ -1,0 +1,32 @@
+<ServerManagerConfiguration>
+  <ProxyGroup name="filters">
+    <SourceProxy name="MedialAxisTransform" class="vtkMedialAxisTransform" label="Medial Axis Transform">
+      <Documentation long_help="Medial mesh (spheres, cones, slabs) of a closed surface."
+                     short_help="Medial mesh of a surface.">
+        Computes a medial mesh with NumberOfSpheres spheres of the input surface at the current
+        time: points are the sphere centres with the point array Radius, polygons the slabs and
+        lines the cones. Not available yet: the static medial axis transform is being built;
+        until then the filter reports an error, and DeformableMedialMesh needs a
+        ReferenceMedialMesh (a .ma file, e.g. from Q-MAT).
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPolyData" />
+        </DataTypeDomain>
+        <Documentation>A closed triangle surface.</Documentation>
+      </InputProperty>
+      <IntVectorProperty name="NumberOfSpheres" command="SetNumberOfSpheres" number_of_elements="1"
+                         default_values="200">
+        <IntRangeDomain name="range" min="2" max="5000" />
+        <Documentation>The number of medial spheres of the result.</Documentation>
+      </IntVectorProperty>
+      <Hints>
+        <ShowInMenu category="Medial Axis" />
+      </Hints>
+    </SourceProxy>
+  </ProxyGroup>
+</ServerManagerConfiguration>

@@ -1,0 +1,33 @@
+# pvpython tests of the plugin. Each script loads the plugin through
+# PV_PLUGIN_PATH (no LoadPlugin call) and exits 77 (skipped) when it needs
+# ../shared/data and that is absent. Render and GUI tests run under xvfb-run.
+find_program(DMAT_PVPYTHON pvpython REQUIRED)
+find_program(DMAT_XVFB_RUN xvfb-run)
+
+set(dmat_plugin_env
+  "PV_PLUGIN_PATH=${PROJECT_BINARY_DIR}/lib/paraview-plugins"
+  "DMAT_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  "DMAT_BINARY_DIR=${PROJECT_BINARY_DIR}"
+  "DMAT_SHARED_DATA_DIR=${DMAT_SHARED_DATA_DIR}"
+  "PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}")
+
+# dmat_add_pvpython_test(<name> <script> [DISPLAY]): DISPLAY wraps it in xvfb-run.
+function(dmat_add_pvpython_test name script)
+  cmake_parse_arguments(arg "DISPLAY" "" "" ${ARGN})
+  set(command ${DMAT_PVPYTHON} --force-offscreen-rendering ${CMAKE_CURRENT_SOURCE_DIR}/${script})
+  if(arg_DISPLAY)
+    if(NOT DMAT_XVFB_RUN)
+      message(STATUS "xvfb-run not found: ${name} is not registered")
+      return()
+    endif()
+    set(command ${DMAT_XVFB_RUN} -a -s "-screen 0 1280x1024x24" ${command})
+  endif()
+  add_test(NAME ${name} COMMAND ${command})
+  set_tests_properties(${name} PROPERTIES
+    ENVIRONMENT "${dmat_plugin_env}"
+    SKIP_RETURN_CODE 77
+    TIMEOUT 600)
+endfunction()
+
+dmat_add_pvpython_test(Plugin.Envelope test_envelope.py)
+dmat_add_pvpython_test(Plugin.Pipeline test_pipeline.py)

@@ -1,0 +1,66 @@
+"""Shared helpers of the pvpython tests: paths, skipping, output-window capture.
+
+ctest runs every test with PV_PLUGIN_PATH set to the build's plugin folder,
+so `from paraview.simple import *` already sees the plugin's proxies, and
+with DMAT_SOURCE_DIR, DMAT_BINARY_DIR and DMAT_SHARED_DATA_DIR set.
+"""
+import os
+import sys
+
+SKIP = 77  # ctest's SKIP_RETURN_CODE for these tests
+
+SOURCE_DIR = os.environ.get("DMAT_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+BINARY_DIR = os.environ.get("DMAT_BINARY_DIR", os.path.join(SOURCE_DIR, "build"))
+SHARED_DATA_DIR = os.environ.get("DMAT_SHARED_DATA_DIR", os.path.join(SOURCE_DIR, "..", "shared", "data"))
+TUBE_DIR = os.path.join(SOURCE_DIR, "Data", "bending-tube")
+
+
+def shared_data(*parts):
+    """A path under ../shared/data; exits with SKIP (and says why) when absent."""
+    path = os.path.join(SHARED_DATA_DIR, *parts)
+    if not os.path.exists(path):
+        print("SKIP: %s is absent (third-party data in ../shared/data)" % path)
+        sys.exit(SKIP)
+    return path
+
+
+def numbered_files(folder, extension=".obj"):
+    """The files of a folder ordered by the digits in their names."""
+    import re
+
+    names = [n for n in os.listdir(folder) if n.lower().endswith(extension)]
+    key = lambda n: (int("".join(re.findall(r"\d", n)) or -1), n)
+    return [os.path.join(folder, n) for n in sorted(names, key=key)]
+
+
+def tube_frames():
+    return numbered_files(TUBE_DIR)
+
+
+def tube_reference():
+    return os.path.join(TUBE_DIR, "tube_reference.ma")
+
+
+class CapturedErrors:
+    """Collects VTK error and warning text while in a `with` block, so tests
+    can assert on the message of a failing filter (ParaView keeps running)."""
+
+    def __enter__(self):
+        from vtkmodules.vtkCommonCore import vtkOutputWindow, vtkStringOutputWindow
+
+        self._previous = vtkOutputWindow.GetInstance()
+        self._previous.Register(None)
+        self.window = vtkStringOutputWindow()
+        vtkOutputWindow.SetInstance(self.window)
+        return self
+
+    def __exit__(self, *exc):
+        from vtkmodules.vtkCommonCore import vtkOutputWindow
+
+        self.text = self.window.GetOutput()
+        vtkOutputWindow.SetInstance(self._previous)
+        self._previous.UnRegister(None)
+        return False
+
+    def output(self):
+        return self.window.GetOutput()

@@ -1,0 +1,146 @@
+"""The plugin end to end in pvpython: OBJ frames and a .ma opened with
+OpenDataFile, DeformableMedialMesh's three outputs checked against dmat-fit
+(the solver's own command) frame by frame, time steps, the cached fit
+(scrubbing does not refit, a property change does), and SaveData to .ma.
+Runs on Data/bending-tube, then on ../shared/data/horse-gallop when present."""
+import csv
+import os
+import subprocess
+import sys
+import tempfile
+
+from paraview.simple import *  # noqa: F401,F403  (the plugin comes through PV_PLUGIN_PATH)
+from paraview import servermanager as sm
+
+import dmat_testing as t
+
+
+def read_ma(path):
+    with open(path) as f:
+        lines = [l.split() for l in f if l.strip() and not l.startswith("#")]
+    nv = int(lines[0][0])
+    spheres = [tuple(float(x) for x in l[1:5]) for l in lines[1:] if l[0] == "v"]
+    assert len(spheres) == nv
+    return spheres
+
+
+def run_dmat_fit(frames, medial, out, extra=()):
+    command = [os.path.join(t.BINARY_DIR, "bin", "dmat-fit"), "--frames", *frames,
+               "--medial", medial, "--out", out, "--quiet", *extra]
+    subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
+    with open(os.path.join(out, "errors.csv")) as f:
+        return list(csv.DictReader(f))
+
+
+def close(a, b, rel=1e-7, absolute=1e-12):
+    return abs(a - b) <= absolute + rel * max(abs(a), abs(b))
+
+
+def check_sequence(name, frames, medial, reference_frame=0, weight=1.0):
+    print("== %s: %d frames, reference frame %d" % (name, len(frames), reference_frame))
+    reader = OpenDataFile(frames)
+    assert reader.GetXMLName() == "TriangleOBJSeriesReader", reader.GetXMLName()
+    steps = list(reader.TimestepValues)
+    assert len(steps) == len(frames), (len(steps), len(frames))
+    ma = OpenDataFile(medial)
+    assert ma.GetXMLName() == "MedialMeshReader", ma.GetXMLName()
+    fit = DeformableMedialMesh(Input=reader, ReferenceMedialMesh=ma,
+                               ReferenceFrame=reference_frame, ARAPWeight=weight)
+    # Defaults as documented.
+    assert fit.MaxIterations == 50 and abs(fit.ConvergenceTolerance - 1e-6) < 1e-18
+    assert fit.OptimizeRadii == 1 and fit.NumberOfSpheres == 200
+
+    with tempfile.TemporaryDirectory() as out:
+        rows = run_dmat_fit(frames, medial, out,
+                            ["--reference-frame", str(reference_frame), "--arap-weight", str(weight)])
+        reference_spheres = read_ma(medial)
+        for k in range(len(frames)):
+            fit.UpdatePipeline(steps[k])
+            mesh = sm.Fetch(fit, idx=0)
+            surface = sm.Fetch(fit, idx=1)
+            table = sm.Fetch(fit, idx=2)
+            # The first update fitted once; every later time step is served from the cache.
+            for data in (mesh, surface, table):
+                assert data.GetFieldData().GetArray("FitCount").GetValue(0) == 1
+            # Output 0: the fitted medial mesh equals dmat-fit's frame_k.ma.
+            spheres = read_ma(os.path.join(out, "frame_%04d.ma" % k))
+            assert mesh.GetNumberOfPoints() == len(spheres) == len(reference_spheres)
+            radius = mesh.GetPointData().GetArray("Radius")
+            for l, (x, y, z, r) in enumerate(spheres):
+                p = mesh.GetPoint(l)
+                assert close(p[0], x) and close(p[1], y) and close(p[2], z), (k, l, p, (x, y, z))
+                assert close(radius.GetValue(l), r), (k, l)
+            # Output 1: the surface at this time with its error arrays.
+            arrays = surface.GetPointData()
+            absolute = arrays.GetArray("ReconstructionError")
+            relative = arrays.GetArray("RelativeReconstructionError")
+            primitive = arrays.GetArray("PrimitiveId")
+            assert arrays.GetScalars().GetName() == "RelativeReconstructionError"
+            n = surface.GetNumberOfPoints()
+            assert absolute.GetNumberOfTuples() == n and relative.GetNumberOfTuples() == n
+            primitives = mesh.GetNumberOfPolys() + mesh.GetNumberOfLines()
+            lo, hi = primitive.GetRange()
+            assert 0 <= lo and hi < primitives, (lo, hi, primitives)
+            ratio = None
+            total = 0.0
+            largest = 0.0
+            for i in range(n):
+                a, b = absolute.GetValue(i), relative.GetValue(i)
+                assert a >= 0.0
+                if a > 0.0:
+                    ratio = ratio or a / b
+                    assert close(a / b, ratio, 1e-12)
+                total += b
+                largest = max(largest, b)
+            # Output 2: one row per frame, the same numbers as dmat-fit.
+            assert table.GetNumberOfRows() == len(frames)
+            row = rows[k]
+            for column, key in (("MeanError", "mean"), ("RMSError", "rms"), ("MaxError", "max"),
+                                ("Energy", "energy")):
+                got = table.GetColumnByName(column).GetValue(k)
+                assert close(got, float(row[key]), 1e-7), (k, column, got, row[key])
+            assert table.GetColumnByName("Iterations").GetValue(k) == int(row["iterations"])
+            assert table.GetColumnByName("Frame").GetValue(k) == k
+            assert table.GetColumnByName("Time").GetValue(k) == steps[k]
+            # The table's mean and max are the surface arrays' own.
+            assert close(total / n, float(row["mean"]), 1e-7)
+            assert close(largest, float(row["max"]), 1e-7)
+        print("   outputs equal dmat-fit on every frame; FitCount stayed 1 over %d time steps"
+              % len(frames))
+
+    # Time: the medial mesh and the surface carry the input's time steps.
+    assert list(fit.TimestepValues) == steps
+    # Changing a property refits; so does changing it back.
+    fit.ARAPWeight = weight * 2.0
+    fit.UpdatePipeline(steps[-1])
+    assert sm.Fetch(fit, idx=0).GetFieldData().GetArray("FitCount").GetValue(0) == 2
+    fit.ARAPWeight = weight
+    fit.UpdatePipeline(steps[0])
+    assert sm.Fetch(fit, idx=0).GetFieldData().GetArray("FitCount").GetValue(0) == 3
+
+    # SaveData writes the fitted medial mesh as .ma; it reads back unchanged.
+    with tempfile.TemporaryDirectory() as out:
+        path = os.path.join(out, "fitted.ma")
+        SaveData(path, proxy=OutputPort(fit, 0))
+        back = sm.Fetch(OpenDataFile(path))
+        mesh = sm.Fetch(fit, idx=0)
+        assert back.GetNumberOfPoints() == mesh.GetNumberOfPoints()
+        assert back.GetNumberOfPolys() == mesh.GetNumberOfPolys()
+        assert back.GetNumberOfLines() == mesh.GetNumberOfLines()
+        for l in range(mesh.GetNumberOfPoints()):
+            assert back.GetPoint(l) == mesh.GetPoint(l)
+    for proxy in (fit, ma, reader):
+        Delete(proxy)
+
+
+def main():
+    check_sequence("Data/bending-tube", t.tube_frames(), t.tube_reference())
+    check_sequence("Data/bending-tube, w 0.5", t.tube_frames(), t.tube_reference(), weight=0.5)
+    horse = t.shared_data("horse-gallop")
+    medial = t.shared_data("medial", "horse-gallop_0001_qmat_n200.ma")
+    check_sequence("horse-gallop", t.numbered_files(horse), medial)
+    print("test_pipeline: all checks passed")
+
+
+if __name__ == "__main__":
+    main()
