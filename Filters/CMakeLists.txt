@@ -2,6 +2,7 @@
 # solver's types, time handling, readers and writers.
 set(classes
   vtkDeformableMedialMesh
+  vtkDeformableMedialMeshExecutive
   vtkMedialAxisTransform
   vtkMedialMeshEnvelope
   vtkMedialMeshReader

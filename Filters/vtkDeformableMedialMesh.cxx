@@ -1,6 +1,7 @@
 #include "vtkDeformableMedialMesh.h"
 
 #include "dmatVTKConversion.h"
+#include "vtkDeformableMedialMeshExecutive.h"
 
 #include "dmat/SequenceFitter.h"
 
@@ -25,6 +26,18 @@
 
 vtkStandardNewMacro(vtkDeformableMedialMesh);
 
+namespace
+{
+/// The modified time of everything the fit depends on: this filter and all
+/// upstream; unchanged by a new time request.
+vtkMTimeType pipelineKey(vtkAlgorithm* algorithm)
+{
+  vtkDemandDrivenPipeline* executive =
+    vtkDemandDrivenPipeline::SafeDownCast(algorithm->GetExecutive());
+  return executive ? executive->GetPipelineMTime() : algorithm->GetMTime();
+}
+} // namespace
+
 struct vtkDeformableMedialMesh::Internals
 {
   std::vector<double> times; ///< input time steps; empty: one static frame
@@ -34,6 +47,7 @@ struct vtkDeformableMedialMesh::Internals
   bool fitting = false;
   std::vector<int> order;
   std::size_t pass = 0;
+
   vtkSmartPointer<vtkPolyData> requestedSurface; ///< the requested frame's surface, from its pass
   dmat::MedialMesh reference;
   std::unique_ptr<dmat::SequenceFit> sequence;
@@ -83,6 +97,27 @@ vtkDeformableMedialMesh::vtkDeformableMedialMesh()
 }
 
 vtkDeformableMedialMesh::~vtkDeformableMedialMesh() = default;
+
+vtkExecutive* vtkDeformableMedialMesh::CreateDefaultExecutive()
+{
+  return vtkDeformableMedialMeshExecutive::New();
+}
+
+void vtkDeformableMedialMesh::InputFailedDuringFit()
+{
+  Internals& in = *this->Internal;
+  if (!in.fitting)
+  {
+    return;
+  }
+  const int frame = in.order[in.pass];
+  in.stopFitting();
+  in.haveFit = true;
+  in.fitKey = pipelineKey(this);
+  in.fitError = "The input failed to produce time step " + std::to_string(frame) +
+    " (its error is above); the fit stopped there.";
+  vtkErrorMacro(<< in.fitError);
+}
 
 void vtkDeformableMedialMesh::SetReferenceMedialMeshConnection(vtkAlgorithmOutput* output)
 {
@@ -151,12 +186,6 @@ bool requestedTime(vtkInformationVector* outputVector, double& t)
   return false;
 }
 
-vtkMTimeType pipelineKey(vtkAlgorithm* algorithm)
-{
-  vtkDemandDrivenPipeline* executive =
-    vtkDemandDrivenPipeline::SafeDownCast(algorithm->GetExecutive());
-  return executive ? executive->GetPipelineMTime() : algorithm->GetMTime();
-}
 } // namespace
 
 int vtkDeformableMedialMesh::RequestUpdateExtent(
@@ -168,7 +197,9 @@ int vtkDeformableMedialMesh::RequestUpdateExtent(
   const vtkMTimeType key = pipelineKey(this);
   if (!in.fitting && (!in.haveFit || key != in.fitKey))
   {
-    // Begin a fit: every frame once, the reference frame first.
+    // Begin a fit: every frame once, the reference frame first. An abort
+    // ended an earlier fit; VTK leaves the flag set, so clear it for this one.
+    this->SetAbortExecute(0);
     in.stopFitting();
     in.fitting = true;
     in.haveFit = false;
@@ -264,9 +295,10 @@ int vtkDeformableMedialMesh::RequestData(
     }
     catch (const dmat::FitCancelled&)
     {
-      vtkWarningMacro("The fit was aborted; the next update fits again.");
+      vtkWarningMacro("The fit was aborted; Apply again or change a property to fit.");
+      this->SetAbortExecute(0); // an abort ends this fit, not the later ones
       in.stopFitting();
-      in.haveFit = false;
+      in.haveFit = false; // the next execution fits
       request->Remove(vtkStreamingDemandDrivenPipeline::CONTINUE_EXECUTING());
       return 1;
     }

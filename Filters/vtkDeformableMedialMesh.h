@@ -63,10 +63,16 @@ public:
   /// does not refit).
   int GetFitCount() const { return this->FitCount; }
 
+  /// Called by vtkDeformableMedialMeshExecutive when the input failed on a
+  /// pass of the fit: ends the fit with an error naming the time step.
+  void InputFailedDuringFit();
+
+
 protected:
   vtkDeformableMedialMesh();
   ~vtkDeformableMedialMesh() override;
 
+  vtkExecutive* CreateDefaultExecutive() override;
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int FillOutputPortInformation(int port, vtkInformation* info) override;
   int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;

@@ -1,6 +1,7 @@
 <ServerManagerConfiguration>
   <ProxyGroup name="filters">
-    <SourceProxy name="DeformableMedialMesh" class="vtkDeformableMedialMesh" label="Deformable Medial Mesh">
+    <SourceProxy name="DeformableMedialMesh" class="vtkDeformableMedialMesh" label="Deformable Medial Mesh"
+                 executive="vtkDeformableMedialMeshExecutive">
       <Documentation long_help="Fits one consistent medial mesh to every time step of an animated triangle mesh."
                      short_help="Deformable medial mesh of an animated surface.">
         Fits one medial mesh (spheres joined by cones and slabs, with the same connectivity in
@@ -31,7 +32,8 @@
           number of points and the same faces in every time step, e.g. numbered OBJ frames.
         </Documentation>
       </InputProperty>
-      <InputProperty name="ReferenceMedialMesh" command="SetInputConnection" port_index="1">
+      <InputProperty name="ReferenceMedialMesh" command="SetInputConnection" port_index="1"
+                     null_on_empty="1">
         <ProxyGroupDomain name="groups">
           <Group name="sources" />
           <Group name="filters" />

@@ -31,3 +31,17 @@ endfunction()
 
 dmat_add_pvpython_test(Plugin.Envelope test_envelope.py)
 dmat_add_pvpython_test(Plugin.Pipeline test_pipeline.py)
+dmat_add_pvpython_test(Plugin.BadInput test_bad_input.py)
+dmat_add_pvpython_test(Plugin.Render test_render.py DISPLAY)
+
+# The paraview GUI starts under xvfb with the plugin, runs a check script and
+# exits by itself (the script kills it after 90 s at most); skipped (77) when
+# paraview or xvfb-run is missing.
+find_program(DMAT_PARAVIEW paraview)
+add_test(NAME Plugin.GUISmoke
+  COMMAND ${DMAT_PVPYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_gui_smoke.py
+          "${DMAT_PARAVIEW}" "${DMAT_XVFB_RUN}")
+set_tests_properties(Plugin.GUISmoke PROPERTIES
+  ENVIRONMENT "${dmat_plugin_env}"
+  SKIP_RETURN_CODE 77
+  TIMEOUT 180)
