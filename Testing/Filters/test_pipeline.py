@@ -108,6 +108,27 @@ def check_sequence(name, frames, medial, reference_frame=0, weight=1.0):
         print("   outputs equal dmat-fit on every frame; FitCount stayed 1 over %d time steps"
               % len(frames))
 
+    # MedialMeshEnvelope follows the fitted medial mesh through time: its
+    # points lie within the spheres' reach and change with the time step.
+    envelope = MedialMeshEnvelope(Input=OutputPort(fit, 0), Resolution=12)
+    previous = None
+    for k in (0, len(steps) - 1):
+        envelope.UpdatePipeline(steps[k])
+        shell = sm.Fetch(envelope)
+        mesh = sm.Fetch(fit, idx=0)
+        assert shell.GetNumberOfPolys() > 0 and shell.GetNumberOfPoints() > 0
+        assert shell.GetInformation().Get(shell.DATA_TIME_STEP()) == steps[k]
+        radius = mesh.GetPointData().GetArray("Radius")
+        reach = max(radius.GetValue(l) for l in range(mesh.GetNumberOfPoints()))
+        lo = [min(mesh.GetPoint(l)[d] for l in range(mesh.GetNumberOfPoints())) - reach for d in range(3)]
+        hi = [max(mesh.GetPoint(l)[d] for l in range(mesh.GetNumberOfPoints())) + reach for d in range(3)]
+        b = shell.GetBounds()
+        for d in range(3):
+            assert lo[d] - 1e-9 <= b[2 * d] and b[2 * d + 1] <= hi[d] + 1e-9, (k, d, b, lo, hi)
+        assert previous is None or previous != b
+        previous = b
+    Delete(envelope)
+
     # Time: the medial mesh and the surface carry the input's time steps.
     assert list(fit.TimestepValues) == steps
     # Changing a property refits; so does changing it back.
