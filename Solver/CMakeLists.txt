@@ -15,9 +15,19 @@ add_library(dmat_solver STATIC
   dmat/FrameFitter.cpp
   dmat/ReconstructionError.cpp
   dmat/SequenceFitter.cpp
+  dmat/WindingNumber.cpp
+  dmat/Delaunay.cpp
+  dmat/VoronoiMedialMesh.cpp
+  dmat/MedialSimplification.cpp
+  dmat/MedialAxisTransform.cpp
 )
 target_include_directories(dmat_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dmat_solver PUBLIC Eigen3::Eigen)
+# Qhull (reentrant C library) computes the Delaunay tetrahedralization.
+find_library(QHULL_R_LIBRARY NAMES qhull_r REQUIRED)
+find_path(QHULL_R_INCLUDE_DIR libqhull_r/libqhull_r.h REQUIRED)
+target_include_directories(dmat_solver PRIVATE ${QHULL_R_INCLUDE_DIR})
+target_link_libraries(dmat_solver PRIVATE ${QHULL_R_LIBRARY})
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(dmat_solver PRIVATE -Wpedantic)
 endif()
@@ -27,3 +37,5 @@ endif()
 
 add_executable(dmat-fit tools/dmat_fit.cpp)
 target_link_libraries(dmat-fit PRIVATE dmat_solver)
+add_executable(dmat-mat tools/dmat_mat.cpp)
+target_link_libraries(dmat-mat PRIVATE dmat_solver)

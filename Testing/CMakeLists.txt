@@ -20,6 +20,10 @@ set(DMAT_SOLVER_TESTS
   test_fit
   test_horse_gallop
   test_dmat_fit_cli
+  test_winding_number
+  test_voronoi_medial_mesh
+  test_medial_simplification
+  test_medial_axis_transform
 )
 foreach(test_name IN LISTS DMAT_SOLVER_TESTS)
   add_executable(${test_name} Solver/${test_name}.cpp)

@@ -94,17 +94,18 @@ dmat::TriangleSurface capsuleSurface(
   s.vertices.push_back(axial.back());
   const int last = static_cast<int>(s.vertices.size()) - 1;
   const auto ring = [&](int k, int m) { return 1 + (k - 1) * segments + (m % segments); };
+  // Counter-clockwise seen from outside: outward normals, winding number 1 inside.
   for (int m = 0; m < segments; ++m)
   {
-    s.triangles.push_back({0, ring(1, m + 1), ring(1, m)});
-    s.triangles.push_back({last, ring(ringCount, m), ring(ringCount, m + 1)});
+    s.triangles.push_back({0, ring(1, m), ring(1, m + 1)});
+    s.triangles.push_back({last, ring(ringCount, m + 1), ring(ringCount, m)});
   }
   for (int k = 1; k < ringCount; ++k)
   {
     for (int m = 0; m < segments; ++m)
     {
-      s.triangles.push_back({ring(k, m), ring(k, m + 1), ring(k + 1, m + 1)});
-      s.triangles.push_back({ring(k, m), ring(k + 1, m + 1), ring(k + 1, m)});
+      s.triangles.push_back({ring(k, m), ring(k + 1, m + 1), ring(k, m + 1)});
+      s.triangles.push_back({ring(k, m), ring(k + 1, m), ring(k + 1, m + 1)});
     }
   }
   return s;

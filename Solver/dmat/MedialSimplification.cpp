@@ -1,0 +1,458 @@
+#include "dmat/MedialSimplification.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+#include <unordered_map>
+
+namespace dmat
+{
+void SphereQuadric::addTangentPlane(const Vec3& point, const Vec3& normal, double weight)
+{
+  const Vec4 n(normal.x(), normal.y(), normal.z(), 1.0);
+  const double d = normal.dot(point);
+  A += weight * n * n.transpose();
+  b += weight * d * n;
+  c += weight * d * d;
+}
+
+SphereQuadric& SphereQuadric::operator+=(const SphereQuadric& other)
+{
+  A += other.A;
+  b += other.b;
+  c += other.c;
+  return *this;
+}
+
+namespace
+{
+std::uint64_t triangleKey(std::array<int, 3> t)
+{
+  std::sort(t.begin(), t.end());
+  return (static_cast<std::uint64_t>(t[0]) << 42) ^ (static_cast<std::uint64_t>(t[1]) << 21) ^
+    static_cast<std::uint64_t>(t[2]);
+}
+
+Vec3 centerOf(const Vec4& s) { return s.head<3>(); }
+
+/// The stability ratio of Q-MAT: (L - |r_u - r_v|) / L in [0, 1].
+double stabilityRatio(const Vec4& u, const Vec4& v)
+{
+  const double length = (centerOf(u) - centerOf(v)).norm();
+  if (!(length > 0.0))
+  {
+    return 0.0;
+  }
+  return std::max(0.0, length - std::abs(u[3] - v[3])) / length;
+}
+
+/// The simplicial complex being collapsed.
+class Complex
+{
+public:
+  Complex(const MedialMesh& mesh, std::vector<SphereQuadric> quadrics)
+    : quadric(std::move(quadrics))
+  {
+    const int n = mesh.sphereCount();
+    sphere.resize(n);
+    for (int l = 0; l < n; ++l)
+    {
+      sphere[l] << mesh.centers[l], mesh.radii[l];
+    }
+    alive.assign(n, 1);
+    version.assign(n, 0);
+    neighbors.assign(n, {});
+    trianglesOf.assign(n, {});
+    for (const Edge& e : allEdges(mesh))
+    {
+      link(e[0], e[1]);
+    }
+    for (const Triangle& t : mesh.triangles)
+    {
+      const int id = static_cast<int>(triangles.size());
+      triangles.push_back(t);
+      triangleAlive.push_back(1);
+      triangleIndex.emplace(triangleKey(t), id);
+      for (int x : t)
+      {
+        trianglesOf[x].push_back(id);
+      }
+    }
+    aliveCount = n;
+  }
+
+  std::vector<Vec4> sphere;
+  std::vector<SphereQuadric> quadric;
+  std::vector<char> alive;
+  std::vector<int> version;
+  std::vector<std::vector<int>> neighbors; ///< sorted
+  std::vector<std::vector<int>> trianglesOf;
+  std::vector<Triangle> triangles;
+  std::vector<char> triangleAlive;
+  std::unordered_map<std::uint64_t, int> triangleIndex;
+  int aliveCount = 0;
+
+  /// Third vertices of the live triangles on edge (u, v), sorted.
+  std::vector<int> edgeApexes(int u, int v) const
+  {
+    std::vector<int> apexes;
+    for (int id : trianglesOf[u])
+    {
+      const Triangle& t = triangles[id];
+      if (triangleAlive[id] && std::find(t.begin(), t.end(), v) != t.end())
+      {
+        for (int x : t)
+        {
+          if (x != u && x != v)
+          {
+            apexes.push_back(x);
+          }
+        }
+      }
+    }
+    std::sort(apexes.begin(), apexes.end());
+    return apexes;
+  }
+
+  /// The link condition: the common neighbours of u and v are exactly the
+  /// apexes of the triangles on (u, v), so the collapse changes no topology.
+  bool satisfiesLink(int u, int v) const
+  {
+    std::vector<int> common;
+    std::set_intersection(neighbors[u].begin(), neighbors[u].end(), neighbors[v].begin(),
+      neighbors[v].end(), std::back_inserter(common));
+    return common == edgeApexes(u, v);
+  }
+
+  /// No triangle around u or v (other than those on (u, v)) turns over when
+  /// its corner moves to `target`.
+  bool keepsOrientation(int u, int v, const Vec3& target) const
+  {
+    for (int end : {u, v})
+    {
+      const int other = end == u ? v : u;
+      for (int id : trianglesOf[end])
+      {
+        const Triangle& t = triangles[id];
+        if (!triangleAlive[id] || std::find(t.begin(), t.end(), other) != t.end())
+        {
+          continue;
+        }
+        Vec3 before[3], after[3];
+        for (int k = 0; k < 3; ++k)
+        {
+          before[k] = centerOf(sphere[t[k]]);
+          after[k] = t[k] == end ? target : before[k];
+        }
+        const Vec3 n0 = (before[1] - before[0]).cross(before[2] - before[0]);
+        const Vec3 n1 = (after[1] - after[0]).cross(after[2] - after[0]);
+        if (n0.dot(n1) < 0.0)
+        {
+          return false;
+        }
+      }
+    }
+    return true;
+  }
+
+  /// Merges v into u, which becomes `target`.
+  void collapse(int u, int v, const Vec4& target)
+  {
+    for (int id : trianglesOf[v])
+    {
+      if (!triangleAlive[id])
+      {
+        continue;
+      }
+      Triangle& t = triangles[id];
+      triangleIndex.erase(triangleKey(t));
+      if (std::find(t.begin(), t.end(), u) != t.end())
+      {
+        triangleAlive[id] = 0; // degenerate: it was on the edge
+        continue;
+      }
+      std::replace(t.begin(), t.end(), v, u);
+      if (!triangleIndex.emplace(triangleKey(t), id).second)
+      {
+        triangleAlive[id] = 0; // a duplicate of a triangle u already has
+        continue;
+      }
+      trianglesOf[u].push_back(id);
+    }
+    trianglesOf[v].clear();
+    auto& nu = trianglesOf[u];
+    nu.erase(std::remove_if(nu.begin(), nu.end(), [&](int id) { return !triangleAlive[id]; }),
+      nu.end());
+    std::sort(nu.begin(), nu.end());
+    nu.erase(std::unique(nu.begin(), nu.end()), nu.end());
+
+    for (int x : neighbors[v])
+    {
+      unlinkOne(x, v);
+      if (x != u)
+      {
+        link(u, x);
+      }
+    }
+    neighbors[v].clear();
+    sphere[u] = target;
+    quadric[u] += quadric[v];
+    alive[v] = 0;
+    ++version[u];
+    ++version[v];
+    --aliveCount;
+  }
+
+  /// Throws std::logic_error if the complex is inconsistent.
+  void validate() const
+  {
+    for (int l = 0; l < static_cast<int>(sphere.size()); ++l)
+    {
+      if (!alive[l])
+      {
+        if (!neighbors[l].empty())
+        {
+          throw std::logic_error("a dead sphere has neighbours");
+        }
+        continue;
+      }
+      if (!sphere[l].allFinite() || !(sphere[l][3] > 0.0))
+      {
+        throw std::logic_error("sphere " + std::to_string(l) + " is invalid");
+      }
+      for (int x : neighbors[l])
+      {
+        if (x == l || !alive[x] ||
+          !std::binary_search(neighbors[x].begin(), neighbors[x].end(), l))
+        {
+          throw std::logic_error("edge lists are inconsistent at sphere " + std::to_string(l));
+        }
+      }
+    }
+    std::unordered_map<std::uint64_t, int> seen;
+    for (int id = 0; id < static_cast<int>(triangles.size()); ++id)
+    {
+      if (!triangleAlive[id])
+      {
+        continue;
+      }
+      const Triangle& t = triangles[id];
+      if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2])
+      {
+        throw std::logic_error("degenerate triangle");
+      }
+      if (!seen.emplace(triangleKey(t), id).second)
+      {
+        throw std::logic_error("duplicate triangle");
+      }
+      for (int k = 0; k < 3; ++k)
+      {
+        const int a = t[k], b = t[(k + 1) % 3];
+        if (!alive[a] || !std::binary_search(neighbors[a].begin(), neighbors[a].end(), b))
+        {
+          throw std::logic_error("a triangle edge is missing from the edge lists");
+        }
+        if (std::find(trianglesOf[a].begin(), trianglesOf[a].end(), id) == trianglesOf[a].end())
+        {
+          throw std::logic_error("a triangle is missing from its sphere's list");
+        }
+      }
+    }
+  }
+
+private:
+  void link(int a, int b)
+  {
+    for (auto [x, y] : {std::pair<int, int>{a, b}, std::pair<int, int>{b, a}})
+    {
+      auto& n = neighbors[x];
+      const auto it = std::lower_bound(n.begin(), n.end(), y);
+      if (it == n.end() || *it != y)
+      {
+        n.insert(it, y);
+      }
+    }
+  }
+
+  void unlinkOne(int x, int y)
+  {
+    auto& n = neighbors[x];
+    const auto it = std::lower_bound(n.begin(), n.end(), y);
+    if (it != n.end() && *it == y)
+    {
+      n.erase(it);
+    }
+  }
+};
+
+/// The sphere an edge collapses to: the quadric's minimiser (regularised
+/// towards the midpoint along directions the quadric does not constrain), or
+/// the best of the two ends and the midpoint when that is not a valid sphere.
+Vec4 collapseTarget(const SphereQuadric& q, const Vec4& u, const Vec4& v)
+{
+  const Vec4 mid = 0.5 * (u + v);
+  const double scale = std::max(q.A.trace() / 4.0, 1e-300);
+  const double epsilon = 1e-9 * scale;
+  const Vec4 solution = (q.A + epsilon * Mat4::Identity()).ldlt().solve(q.b + epsilon * mid);
+  const double reach = (centerOf(u) - centerOf(v)).norm() + u[3] + v[3];
+  if (solution.allFinite() && solution[3] > 0.0 &&
+    (centerOf(solution) - centerOf(mid)).norm() <= 2.0 * reach)
+  {
+    return solution;
+  }
+  Vec4 best = u;
+  for (const Vec4& candidate : {v, mid})
+  {
+    if (q.error(candidate) < q.error(best))
+    {
+      best = candidate;
+    }
+  }
+  return best;
+}
+
+struct Candidate
+{
+  double cost;
+  int u, v;
+  int versionU, versionV;
+  bool operator>(const Candidate& o) const
+  {
+    return std::tie(cost, u, v) > std::tie(o.cost, o.u, o.v);
+  }
+};
+} // namespace
+
+SimplificationResult simplifyMedialMesh(const MedialMesh& initial,
+  std::vector<SphereQuadric> quadrics, const SimplificationParameters& parameters,
+  const std::function<bool()>& cancelled)
+{
+  validateMedialMesh(initial);
+  if (quadrics.size() != initial.centers.size())
+  {
+    throw std::invalid_argument("simplifyMedialMesh: one quadric per sphere expected");
+  }
+  if (parameters.targetSpheres < 1)
+  {
+    throw std::invalid_argument("simplifyMedialMesh: the target sphere count must be >= 1");
+  }
+  Complex complex(initial, std::move(quadrics));
+  SimplificationResult result;
+
+  using Queue = std::priority_queue<Candidate, std::vector<Candidate>, std::greater<Candidate>>;
+  Queue queue;
+  const auto push = [&](int a, int b) {
+    const int u = std::min(a, b), v = std::max(a, b);
+    SphereQuadric q = complex.quadric[u];
+    q += complex.quadric[v];
+    const Vec4 target = collapseTarget(q, complex.sphere[u], complex.sphere[v]);
+    const double ratio = stabilityRatio(complex.sphere[u], complex.sphere[v]);
+    const double cost = (std::max(0.0, q.error(target)) + parameters.stabilityOffset) * ratio * ratio;
+    queue.push(Candidate{cost, u, v, complex.version[u], complex.version[v]});
+  };
+  const auto fill = [&]() {
+    queue = Queue();
+    for (int u = 0; u < static_cast<int>(complex.sphere.size()); ++u)
+    {
+      for (int v : complex.neighbors[u])
+      {
+        if (u < v)
+        {
+          push(u, v);
+        }
+      }
+    }
+  };
+
+  fill();
+  bool forced = false;
+  while (complex.aliveCount > parameters.targetSpheres)
+  {
+    if (queue.empty())
+    {
+      if (forced)
+      {
+        break; // no edge left at all
+      }
+      // Every remaining edge breaks the link condition: allow those now
+      // (the complex stays valid; only its topology may change).
+      forced = true;
+      fill();
+      if (queue.empty())
+      {
+        break;
+      }
+      continue;
+    }
+    const Candidate c = queue.top();
+    queue.pop();
+    if (!complex.alive[c.u] || !complex.alive[c.v] || complex.version[c.u] != c.versionU ||
+      complex.version[c.v] != c.versionV)
+    {
+      continue; // stale
+    }
+    SphereQuadric q = complex.quadric[c.u];
+    q += complex.quadric[c.v];
+    const Vec4 target = collapseTarget(q, complex.sphere[c.u], complex.sphere[c.v]);
+    const bool link = complex.satisfiesLink(c.u, c.v);
+    if ((!link && !forced) || !complex.keepsOrientation(c.u, c.v, centerOf(target)))
+    {
+      continue; // re-queued when a neighbourhood changes
+    }
+    complex.collapse(c.u, c.v, target);
+    ++result.collapses;
+    result.forcedCollapses += link ? 0 : 1;
+    if (parameters.validateEachStep)
+    {
+      complex.validate();
+    }
+    for (int x : complex.neighbors[c.u])
+    {
+      push(c.u, x);
+    }
+    if (cancelled && result.collapses % 1000 == 0 && cancelled())
+    {
+      throw std::runtime_error("the simplification was cancelled");
+    }
+  }
+
+  // Compact the live spheres into the result.
+  std::vector<int> index(complex.sphere.size(), -1);
+  MedialMesh& mesh = result.mesh;
+  for (int l = 0; l < static_cast<int>(complex.sphere.size()); ++l)
+  {
+    if (complex.alive[l])
+    {
+      index[l] = mesh.sphereCount();
+      mesh.centers.push_back(centerOf(complex.sphere[l]));
+      mesh.radii.push_back(complex.sphere[l][3]);
+    }
+  }
+  for (int u = 0; u < static_cast<int>(complex.sphere.size()); ++u)
+  {
+    for (int v : complex.neighbors[u])
+    {
+      if (u < v)
+      {
+        mesh.edges.push_back({index[u], index[v]});
+      }
+    }
+  }
+  for (int id = 0; id < static_cast<int>(complex.triangles.size()); ++id)
+  {
+    if (complex.triangleAlive[id])
+    {
+      const Triangle& t = complex.triangles[id];
+      mesh.triangles.push_back({index[t[0]], index[t[1]], index[t[2]]});
+    }
+  }
+  validateMedialMesh(mesh);
+  return result;
+}
+} // namespace dmat

@@ -1,0 +1,160 @@
+// Edge-collapse simplification of medial meshes (Q-MAT kind): the complex
+// stays valid after every collapse, the result is deterministic, quadric
+// minimisers are exact, unstable spikes go first, and simplifying a real
+// medial mesh keeps it close to the surface.
+#include "TestSupport.h"
+#include "dmat/EnvelopeQuery.h"
+#include "dmat/MaFile.h"
+#include "dmat/MedialSimplification.h"
+#include "dmat/ObjFile.h"
+#include "dmat/ReconstructionError.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+using namespace dmat;
+
+namespace
+{
+/// Quadrics from a surface: each vertex adds the tangent plane at itself to
+/// the sphere nearest to it (the contact the sphere should keep).
+std::vector<SphereQuadric> surfaceQuadrics(const MedialMesh& mesh, const std::vector<Vec3>& surface)
+{
+  std::vector<SphereQuadric> q(mesh.centers.size());
+  for (const Vec3& v : surface)
+  {
+    int best = 0;
+    double bestDistance = 1e300;
+    for (int l = 0; l < mesh.sphereCount(); ++l)
+    {
+      const double d = std::abs((v - mesh.centers[l]).norm() - mesh.radii[l]);
+      if (d < bestDistance)
+      {
+        bestDistance = d;
+        best = l;
+      }
+    }
+    const Vec3 n = (v - mesh.centers[best]).normalized();
+    q[best].addTangentPlane(v, n);
+  }
+  return q;
+}
+} // namespace
+
+TEST(SphereQuadric, ErrorIsTheSumOfSquaredTangentPlaneResiduals)
+{
+  std::mt19937 rng(1);
+  std::normal_distribution<double> g;
+  SphereQuadric q;
+  std::vector<std::pair<Vec3, Vec3>> planes;
+  for (int k = 0; k < 7; ++k)
+  {
+    const Vec3 p(g(rng), g(rng), g(rng));
+    const Vec3 n = Vec3(g(rng), g(rng), g(rng)).normalized();
+    q.addTangentPlane(p, n, 0.5 + k);
+    planes.emplace_back(p, n);
+  }
+  for (int trial = 0; trial < 20; ++trial)
+  {
+    const Vec4 s(g(rng), g(rng), g(rng), std::abs(g(rng)));
+    double expected = 0.0;
+    for (int k = 0; k < 7; ++k)
+    {
+      const auto& [p, n] = planes[k];
+      const double residual = n.dot(p - s.head<3>()) - s[3];
+      expected += (0.5 + k) * residual * residual;
+    }
+    EXPECT_NEAR(q.error(s), expected, 1e-9 * (1.0 + expected));
+  }
+}
+
+TEST(MedialSimplification, ASphereSampledOnItsBoundaryCollapsesToThatSphere)
+{
+  // A chain of spheres inside the unit sphere whose quadrics are the unit
+  // sphere's tangent planes: the minimiser of their sum is the unit sphere.
+  MedialMesh chain;
+  for (int k = 0; k < 5; ++k)
+  {
+    chain.centers.push_back(Vec3(0.05 * k, 0.0, 0.0));
+    chain.radii.push_back(0.9);
+    if (k > 0)
+    {
+      chain.edges.push_back({k - 1, k});
+    }
+  }
+  std::vector<SphereQuadric> q(5);
+  std::mt19937 rng(2);
+  std::normal_distribution<double> g;
+  for (int s = 0; s < 200; ++s)
+  {
+    const Vec3 n = Vec3(g(rng), g(rng), g(rng)).normalized();
+    q[s % 5].addTangentPlane(Vec3(1.0, 2.0, 3.0) + n, n);
+  }
+  SimplificationParameters p;
+  p.targetSpheres = 1;
+  p.validateEachStep = true;
+  const SimplificationResult r = simplifyMedialMesh(chain, q, p);
+  ASSERT_EQ(r.mesh.sphereCount(), 1);
+  EXPECT_EQ(r.collapses, 4);
+  EXPECT_LT((r.mesh.centers[0] - Vec3(1.0, 2.0, 3.0)).norm(), 1e-6);
+  EXPECT_NEAR(r.mesh.radii[0], 1.0, 1e-6);
+}
+
+TEST(MedialSimplification, UnstableSpikesCollapseBeforeStableEdges)
+{
+  // Sphere 2 hangs off sphere 1 almost inside it (stability ratio ~0); the
+  // edge 0-1 is long and stable. With equal quadric errors the spike goes.
+  MedialMesh m;
+  m.centers = {Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(2.5, 0, 0)};
+  m.radii = {0.5, 1.0, 0.5001};
+  m.edges = {{0, 1}, {1, 2}};
+  SimplificationParameters p;
+  p.targetSpheres = 2;
+  const SimplificationResult r = simplifyMedialMesh(m, std::vector<SphereQuadric>(3), p);
+  ASSERT_EQ(r.mesh.sphereCount(), 2);
+  EXPECT_EQ(r.mesh.centers[0], Vec3(0, 0, 0)); // sphere 0 untouched
+}
+
+TEST(MedialSimplification, HorseMedialMeshStaysValidDeterministicAndClose)
+{
+  DMAT_REQUIRE_SHARED_DATA();
+  const TriangleSurface surface = readObjFile(dmat_test::sharedDataPath("horse-gallop/0001.obj"));
+  const MedialMesh mesh =
+    readMaFile(dmat_test::sharedDataPath("medial/horse-gallop_0001_qmat_n200.ma"));
+  const std::vector<SphereQuadric> quadrics = surfaceQuadrics(mesh, surface.vertices);
+  SimplificationParameters p;
+  p.targetSpheres = 120;
+  p.validateEachStep = true;
+  const SimplificationResult a = simplifyMedialMesh(mesh, quadrics, p);
+  const SimplificationResult b = simplifyMedialMesh(mesh, quadrics, p);
+  EXPECT_EQ(a.mesh.sphereCount(), 120);
+  EXPECT_EQ(a.collapses, 80);
+  EXPECT_EQ(a.mesh.centers, b.mesh.centers);
+  EXPECT_EQ(a.mesh.radii, b.mesh.radii);
+  EXPECT_EQ(a.mesh.triangles, b.mesh.triangles);
+  EXPECT_EQ(a.mesh.edges, b.mesh.edges);
+  const double diagonal = boundingBoxDiagonal(surface.vertices);
+  const ErrorStats before = relativeErrorStats(
+    envelopeDistances(surface.vertices, mesh.centers, mesh.radii, medialPrimitives(mesh)), diagonal);
+  const ErrorStats after = relativeErrorStats(envelopeDistances(surface.vertices, a.mesh.centers,
+                                                a.mesh.radii, medialPrimitives(a.mesh)),
+    diagonal);
+  // Fewer spheres fit less well, but not much worse: a wrong target sphere
+  // or cost would make it fall apart.
+  std::printf("[ info     ] 200 -> 120 spheres: mean %.3e -> %.3e, max %.3e -> %.3e, forced %d\n", before.mean, after.mean, before.max, after.max, a.forcedCollapses);
+  EXPECT_LT(after.mean, 3.0 * before.mean) << before.mean << " -> " << after.mean;
+  EXPECT_LT(after.max, 3.0 * before.max) << before.max << " -> " << after.max;
+}
+
+TEST(MedialSimplification, BadInputIsRejected)
+{
+  MedialMesh m;
+  m.centers = {Vec3(0, 0, 0), Vec3(1, 0, 0)};
+  m.radii = {0.5, 0.5};
+  m.edges = {{0, 1}};
+  SimplificationParameters p;
+  EXPECT_THROW(simplifyMedialMesh(m, std::vector<SphereQuadric>(1), p), std::invalid_argument);
+  p.targetSpheres = 0;
+  EXPECT_THROW(simplifyMedialMesh(m, std::vector<SphereQuadric>(2), p), std::invalid_argument);
+}
