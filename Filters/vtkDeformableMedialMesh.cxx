@@ -3,6 +3,7 @@
 #include "dmatVTKConversion.h"
 #include "vtkDeformableMedialMeshExecutive.h"
 
+#include "dmat/MedialAxisTransform.h"
 #include "dmat/SequenceFitter.h"
 
 #include <vtkAlgorithmOutput.h>
@@ -267,14 +268,20 @@ int vtkDeformableMedialMesh::RequestData(
             " is out of range: the input has " + std::to_string(count) + " time steps");
         }
         vtkPolyData* referenceInput = vtkPolyData::GetData(inputVector[1], 0);
-        if (!referenceInput)
+        if (referenceInput)
         {
-          return fail("A ReferenceMedialMesh input is required: the medial axis transform that "
-                      "would compute one with NumberOfSpheres spheres is not available yet.");
+          if (!dmat_vtk::toMedialMesh(referenceInput, in.reference, error))
+          {
+            return fail("ReferenceMedialMesh: " + error);
+          }
         }
-        if (!dmat_vtk::toMedialMesh(referenceInput, in.reference, error))
+        else
         {
-          return fail("ReferenceMedialMesh: " + error);
+          // No reference medial mesh: the medial axis transform of the
+          // reference frame, with NumberOfSpheres spheres.
+          dmat::MedialAxisParameters mat;
+          mat.targetSpheres = this->NumberOfSpheres;
+          in.reference = dmat::medialAxisTransform(surface, mat).mesh;
         }
         dmat::FitParameters parameters;
         parameters.arapWeight = this->ARAPWeight;

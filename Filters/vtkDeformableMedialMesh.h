@@ -5,8 +5,9 @@
 // well it fits.
 //
 // Inputs: port 0, the temporal surface (the same points count and faces in
-// every time step); port 1 (optional), the reference medial mesh, made on the
-// reference frame (points = sphere centres, point array "Radius", polys =
+// every time step); port 1 (optional: otherwise the medial axis transform of
+// the reference frame with NumberOfSpheres spheres), the reference medial
+// mesh, made on the reference frame (points = sphere centres, point array "Radius", polys =
 // slabs, lines = cones).
 // Outputs: port 0, the fitted medial mesh at the requested time; port 1, the
 // input surface at that time with point arrays ReconstructionError,
@@ -38,8 +39,8 @@ public:
   /// 0-based index of the reference time step (default 0).
   vtkSetMacro(ReferenceFrame, int);
   vtkGetMacro(ReferenceFrame, int);
-  /// Spheres of the reference medial mesh computed when none is given
-  /// (needs the medial axis transform, not available yet).
+  /// Spheres of the reference medial mesh computed on the reference frame by
+  /// the medial axis transform when no ReferenceMedialMesh is given (200).
   vtkSetMacro(NumberOfSpheres, int);
   vtkGetMacro(NumberOfSpheres, int);
   /// w of Eq. (8), > 0 (default 1).

@@ -1,15 +1,48 @@
 #include "vtkMedialAxisTransform.h"
 
+#include "dmatVTKConversion.h"
+
+#include "dmat/MedialAxisTransform.h"
+
+#include <vtkInformation.h>
+#include <vtkInformationVector.h>
 #include <vtkObjectFactory.h>
+#include <vtkPolyData.h>
 
 vtkStandardNewMacro(vtkMedialAxisTransform);
 
-int vtkMedialAxisTransform::RequestData(
-  vtkInformation*, vtkInformationVector**, vtkInformationVector*)
+int vtkMedialAxisTransform::FillInputPortInformation(int, vtkInformation* info)
 {
-  vtkErrorMacro("The medial axis transform is not available yet: give DeformableMedialMesh a "
-                "ReferenceMedialMesh (a .ma file, e.g. from Q-MAT) instead.");
-  return 0;
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPolyData");
+  return 1;
+}
+
+int vtkMedialAxisTransform::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
+  vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
+  dmat::TriangleSurface surface;
+  std::string error;
+  if (!dmat_vtk::toTriangleSurface(input, surface, error))
+  {
+    vtkErrorMacro("Input: " << error);
+    return 0;
+  }
+  dmat::MedialAxisParameters parameters;
+  parameters.targetSpheres = this->NumberOfSpheres;
+  try
+  {
+    const dmat::MedialAxisResult result = dmat::medialAxisTransform(
+      surface, parameters, [this]() { return this->GetAbortExecute() != 0; });
+    output->ShallowCopy(dmat_vtk::toPolyData(result.mesh));
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro(<< e.what());
+    return 0;
+  }
+  return 1;
 }
 
 void vtkMedialAxisTransform::PrintSelf(ostream& os, vtkIndent indent)

@@ -1,9 +1,9 @@
 #ifndef vtkMedialAxisTransform_h
 #define vtkMedialAxisTransform_h
-// Surface -> medial mesh with NumberOfSpheres spheres, at the current time.
-// The static medial axis transform is the solver's next piece of work (issue
-// "Reference medial axis transform"); until it lands this filter reports that
-// it is not available, and produces an empty output.
+// Surface -> medial mesh with NumberOfSpheres spheres, at the current time,
+// by the solver's medial axis transform (dmat::medialAxisTransform: inner
+// Voronoi medial mesh of the vertices, winding-number inside test, Q-MAT
+// style simplification, refinement by the deformable fit).
 
 #include "dmatFiltersModule.h"
 
@@ -24,6 +24,7 @@ protected:
   vtkMedialAxisTransform() = default;
   ~vtkMedialAxisTransform() override = default;
 
+  int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
 private:

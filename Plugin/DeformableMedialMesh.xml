@@ -45,8 +45,8 @@
         <Documentation>
           The reference medial mesh, made on the reference frame (for example a Q-MAT .ma file
           opened with File > Open): points = sphere centres with the point array Radius,
-          polygons = slabs, lines = cones. Required for now: without it the filter would build one
-          with the medial axis transform, which is not available yet.
+          polygons = slabs, lines = cones. Optional: without it the filter computes one on the
+          reference frame with the medial axis transform and NumberOfSpheres spheres.
         </Documentation>
         <Hints>
           <Optional />
@@ -65,8 +65,8 @@
                          default_values="200">
         <IntRangeDomain name="range" min="2" max="5000" />
         <Documentation>
-          The number of spheres of the reference medial mesh computed on the reference frame when
-          no ReferenceMedialMesh is given (once the medial axis transform is available).
+          The number of spheres of the reference medial mesh computed on the reference frame by
+          the medial axis transform when no ReferenceMedialMesh is given.
         </Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="ARAPWeight" command="SetARAPWeight" number_of_elements="1"

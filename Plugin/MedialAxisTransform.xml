@@ -5,9 +5,10 @@
                      short_help="Medial mesh of a surface.">
         Computes a medial mesh with NumberOfSpheres spheres of the input surface at the current
         time: points are the sphere centres with the point array Radius, polygons the slabs and
-        lines the cones. Not available yet: the static medial axis transform is being built;
-        until then the filter reports an error, and DeformableMedialMesh needs a
-        ReferenceMedialMesh (a .ma file, e.g. from Q-MAT).
+        lines the cones. The method is of the Q-MAT kind: the inner Voronoi medial mesh of the
+        surface vertices (inside = generalised winding number at least 1/2, so small holes and
+        self-intersections are tolerated), simplified by edge collapses ordered by the spherical
+        quadric error and the stability ratio, then fitted to the surface.
       </Documentation>
       <InputProperty name="Input" command="SetInputConnection">
         <ProxyGroupDomain name="groups">

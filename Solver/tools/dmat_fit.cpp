@@ -1,6 +1,7 @@
 // dmat-fit: fit one consistent medial mesh to an animated triangle-mesh
 // sequence (OBJ frames) from the command line, like TTK's standalone programs.
 #include "dmat/MaFile.h"
+#include "dmat/MedialAxisTransform.h"
 #include "dmat/ObjFile.h"
 #include "dmat/SequenceFitter.h"
 
@@ -20,13 +21,15 @@ namespace
 namespace fs = std::filesystem;
 
 const char* const kUsage =
-  "usage: dmat-fit (--frames F1.obj F2.obj ... | --frames-dir DIR) --medial REF.ma\n"
+  "usage: dmat-fit (--frames F1.obj F2.obj ... | --frames-dir DIR) [--medial REF.ma | --spheres N]\n"
   "                [--reference-frame K] [--arap-weight W] [--max-iterations N]\n"
   "                [--tolerance T] [--no-radii] [--correspondence squared|signed]\n"
   "                [--out DIR] [--quiet]\n"
-  "Fits the reference medial mesh REF.ma (Q-MAT .ma, made on frame K) to every frame.\n"
+  "Fits the reference medial mesh REF.ma (Q-MAT .ma, made on frame K) to every frame;\n"
+  "without --medial, the medial axis transform of frame K with N spheres (default 200).\n"
   "  --frames F...          OBJ frames in order (same vertices and faces in each)\n"
   "  --frames-dir DIR       every .obj in DIR, ordered by the digits in their names\n"
+  "  --spheres N            spheres of the computed reference medial mesh (default 200)\n"
   "  --reference-frame K    0-based reference frame (default 0)\n"
   "  --arap-weight W        ARAP weight w of Eq. (8), > 0 (default 1)\n"
   "  --max-iterations N     iteration cap of each stage (default 50)\n"
@@ -40,6 +43,8 @@ struct Options
 {
   std::vector<std::string> frames;
   std::string medial;
+  int spheres = 200;
+  bool spheresGiven = false;
   std::string out;
   int referenceFrame = 0;
   bool quiet = false;
@@ -145,6 +150,11 @@ Options parseOptions(int argc, char** argv)
     {
       o.medial = value(i);
     }
+    else if (arg == "--spheres")
+    {
+      o.spheres = parseInteger(arg, value(i));
+      o.spheresGiven = true;
+    }
     else if (arg == "--reference-frame")
     {
       o.referenceFrame = parseInteger(arg, value(i));
@@ -186,9 +196,13 @@ Options parseOptions(int argc, char** argv)
   {
     usageError("no frames: give --frames or --frames-dir");
   }
-  if (o.medial.empty())
+  if (!o.medial.empty() && o.spheresGiven)
   {
-    usageError("no reference medial mesh: give --medial REF.ma");
+    usageError("give --medial or --spheres, not both");
+  }
+  if (o.spheres < 2)
+  {
+    usageError("--spheres must be at least 2");
   }
   if (o.referenceFrame < 0 || o.referenceFrame >= static_cast<int>(o.frames.size()))
   {
@@ -248,7 +262,20 @@ int run(int argc, char** argv)
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   const Options o = parseOptions(argc, argv);
-  const dmat::MedialMesh reference = dmat::readMaFile(o.medial);
+  double matSeconds = 0.0;
+  const dmat::MedialMesh reference = [&]() {
+    if (!o.medial.empty())
+    {
+      return dmat::readMaFile(o.medial);
+    }
+    const auto t0 = Clock::now();
+    dmat::MedialAxisParameters mat;
+    mat.targetSpheres = o.spheres;
+    dmat::MedialMesh m =
+      dmat::medialAxisTransform(dmat::readObjFile(o.frames[o.referenceFrame]), mat).mesh;
+    matSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    return m;
+  }();
 
   double readSeconds = 0.0;
   dmat::FrameSource source;
@@ -291,6 +318,10 @@ int run(int argc, char** argv)
         f.errors.rms, f.errors.max, f.stage1Iterations, f.stage2Iterations, f.energy,
         f.radiiAtBound);
     }
+  }
+  if (o.medial.empty())
+  {
+    std::printf("time_medial_axis_s %.4f\n", matSeconds);
   }
   std::printf("time_read_s %.4f\n", readSeconds);
   std::printf("time_correspondence_s %.4f\n", result.correspondenceSeconds);

@@ -553,33 +553,38 @@ def reference_malformed():
 
 
 @case
-def medial_axis_transform_not_available():
-    """MedialAxisTransform and no ReferenceMedialMesh: 'not available yet'"""
-    transform = MedialAxisTransform(Input=READER)
+def medial_axis_transform_and_no_reference():
+    """MedialAxisTransform works; without ReferenceMedialMesh the fit computes one; bad counts fail"""
+    transform = MedialAxisTransform(Input=READER, NumberOfSpheres=8)
     text = update(transform, TIMES[0])
-    assert "not available yet" in text, text
-    assert fetch(transform).GetNumberOfPoints() == 0
-    print("   error as expected: %s" % first_message(text))
-    # Its (empty) output as the reference: the fit fails too (the transform's own
-    # error was reported when it ran; the fit names the empty reference).
+    assert "ERROR" not in text, text
+    mesh = fetch(transform)
+    assert mesh.GetNumberOfPoints() == 8 and mesh.GetPointData().GetArray("Radius") is not None
+    # Its output as the reference works like a .ma file would.
     FIT.proxy.ReferenceMedialMesh = transform
-    FIT.fails(None, "ReferenceMedialMesh", "no spheres")
+    FIT.works(spheres=8)
     FIT.proxy.ReferenceMedialMesh = MEDIAL
     FIT.works()
     Delete(transform)
-    # A DeformableMedialMesh made without a reference says it needs one.
-    lone = DeformableMedialMesh(Input=READER)
+    # A DeformableMedialMesh made without a reference computes one on the
+    # reference frame; NumberOfSpheres below 2 is an error.
+    lone = DeformableMedialMesh(Input=READER, NumberOfSpheres=8)
     text = update(lone, TIMES[0])
-    expect_error(lone, text, "ReferenceMedialMesh input is required", "not available yet")
+    assert "ERROR" not in text, text
+    mesh = fetch(lone, idx=0)
+    assert mesh.GetNumberOfPoints() == 8 and fit_count(mesh) == 1
+    lone.NumberOfSpheres = 1
+    text = update(lone, TIMES[0])
+    expect_error(lone, text, "at least 2 spheres")
     lone.ReferenceMedialMesh = MEDIAL
     assert "ERROR" not in update(lone, TIMES[0])
-    assert fit_count(fetch(lone, idx=0)) == 1
+    assert fit_count(fetch(lone, idx=0)) == 2
     Delete(lone)
 
 
 @case
 def reference_removed():
-    """ReferenceMedialMesh cleared on a working filter: it must say one is required"""
+    """ReferenceMedialMesh cleared on a working filter: it refits with a computed reference"""
     FIT.proxy.ReferenceMedialMesh = []
     connections = FIT.proxy.GetClientSideObject().GetNumberOfInputConnections(1)
     try:
@@ -587,7 +592,11 @@ def reference_removed():
             "clearing the ReferenceMedialMesh property leaves the VTK input connected "
             "(%d connection): the InputProperty needs null_on_empty=\"1\"; the filter silently "
             "keeps its fit made with the old reference (no refit, no error)" % connections)
-        FIT.fails(None, "ReferenceMedialMesh input is required")
+        # Without a reference the fit computes one (NumberOfSpheres spheres).
+        FIT.proxy.NumberOfSpheres = 6
+        text = update(FIT.proxy, TIMES[-1])
+        assert "ERROR" not in text, text
+        assert fetch(FIT.proxy, idx=0).GetNumberOfPoints() == 6
     finally:
         FIT.proxy.ReferenceMedialMesh = MEDIAL
         # Reconnecting may or may not refit (no refit when the old connection stayed).

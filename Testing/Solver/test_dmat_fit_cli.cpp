@@ -119,7 +119,8 @@ TEST(DmatFitCli, BadArgumentsGiveAOneLineErrorAndANonZeroExit)
   std::ofstream(dir + "/broken.ma") << "2 1 0\nv 0 0 0 1\nv 1 0 0 x\ne 0 1\n";
   const std::pair<std::string, std::string> cases[] = {
     {"", "no frames"},
-    {"--frames-dir " + dir, "no reference medial mesh"},
+    {"--frames-dir " + dir + ma + " --spheres 10", "give --medial or --spheres, not both"},
+    {"--frames-dir " + dir + " --spheres 1", "--spheres must be at least 2"},
     {"--frames-dir " + dir + ma + " --reference-frame 3", "--reference-frame 3 is out of range"},
     {"--frames-dir " + dir + ma + " --arap-weight 0", "ARAP weight must be positive"},
     {"--frames-dir " + dir + ma + " --arap-weight abc", "--arap-weight expects a number"},
@@ -139,4 +140,16 @@ TEST(DmatFitCli, BadArgumentsGiveAOneLineErrorAndANonZeroExit)
     EXPECT_EQ(run.output.rfind("dmat-fit: error: ", 0), 0u) << run.output;
     EXPECT_NE(run.output.find(phrase), std::string::npos) << arguments << "\n" << run.output;
   }
+}
+
+TEST(DmatFitCli, WithoutAReferenceMeshItComputesOneOnTheReferenceFrame)
+{
+  const dmat_test::TempDir tmp("cli-mat");
+  const std::string dir = tmp.path();
+  writeCapsuleSequence(dir);
+  const CommandResult run = runFit("--frames-dir " + dir + " --spheres 6 --out " + dir + "/out");
+  ASSERT_EQ(run.status, 0) << run.output;
+  EXPECT_NE(run.output.find("time_medial_axis_s "), std::string::npos);
+  const MedialMesh first = readMaFile(dir + "/out/frame_0000.ma");
+  EXPECT_EQ(first.sphereCount(), 6);
 }
