@@ -2,6 +2,8 @@
 
 #include "dmatVTKConversion.h"
 
+#include "dmat/Footprint.h"
+
 #include "dmat/MedialMesh.h"
 #include "dmat/Types.h"
 
@@ -108,35 +110,11 @@ bool coneSurface(const dmat::MedialMesh& mesh, const dmat::Edge& e, ConeSurface&
 
 /// The tangent planes of triangle t, or false when the centres are collinear
 /// or coincident, or |g| >= 1 (no tangent planes: the slab is its boundary
-/// cones). g is computed with cross products (dual basis) as slabFootprint
-/// does, not with the Gram determinant, which squares the conditioning of thin
-/// triangles.
+/// cones); the same rule as slabFootprint's.
 bool slabSurface(const dmat::MedialMesh& mesh, const dmat::Triangle& t, SlabSurface& slab)
 {
-  const Vec3& c0 = mesh.centers[t[0]];
-  const Vec3 e1 = mesh.centers[t[1]] - c0;
-  const Vec3 e2 = mesh.centers[t[2]] - c0;
-  const Vec3 cross = e1.cross(e2);
-  const double area2 = cross.norm();
-  const double edgeScale = std::max(e1.squaredNorm(), e2.squaredNorm());
-  if (!(area2 > kDegenerateLength * edgeScale) || edgeScale == 0.0)
-  {
-    return false;
-  }
-  const Vec3 normal = cross / area2;
-  const double r0 = mesh.radii[t[0]];
-  const Vec3 g = ((mesh.radii[t[1]] - r0) * e2.cross(normal) +
-                   (mesh.radii[t[2]] - r0) * normal.cross(e1)) /
-    area2;
-  const double g2 = g.squaredNorm();
-  if (g2 >= 1.0 - kTangentSlack)
-  {
-    return false;
-  }
-  const double s = std::sqrt(1.0 - g2);
-  slab.plus = -g + s * normal;
-  slab.minus = -g - s * normal;
-  return true;
+  return dmat::slabTangentNormals(mesh.centers[t[0]], mesh.radii[t[0]], mesh.centers[t[1]],
+    mesh.radii[t[1]], mesh.centers[t[2]], mesh.radii[t[2]], slab.plus, slab.minus);
 }
 
 /// Writes points, normals and triangles into arrays sized in advance.

@@ -135,24 +135,57 @@ Footprint coneFootprint(const Vec3& v, const Vec3& c0, double r0, const Vec3& c1
   return f;
 }
 
-Footprint slabFootprint(const Vec3& v, const Vec3& c0, double r0, const Vec3& c1, double r1,
-  const Vec3& c2, double r2)
+namespace
+{
+/// The centres' plane of a slab and the in-plane gradient of its radius;
+/// false for collinear or coincident centres.
+bool slabPlane(const Vec3& c0, double r0, const Vec3& c1, double r1, const Vec3& c2, double r2,
+  Vec3& normal, Vec3& gradient, double& doubleArea)
 {
   const Vec3 e1 = c1 - c0;
   const Vec3 e2 = c2 - c0;
   const Vec3 cross = e1.cross(e2);
-  const double area2 = cross.norm();
+  doubleArea = cross.norm();
   const double edgeScale = std::max(e1.squaredNorm(), e2.squaredNorm());
-  if (!(area2 > kDegenerateLength * edgeScale) || edgeScale == 0.0)
+  if (!(doubleArea > kDegenerateLength * edgeScale) || edgeScale == 0.0)
+  {
+    return false;
+  }
+  normal = cross / doubleArea;
+  // g.e1 = r1 - r0, g.e2 = r2 - r0, g.N = 0. Written with cross products
+  // (dual basis) rather than the Gram determinant, which squares the
+  // conditioning of thin triangles.
+  gradient = ((r1 - r0) * e2.cross(normal) + (r2 - r0) * normal.cross(e1)) / doubleArea;
+  return true;
+}
+} // namespace
+
+bool slabTangentNormals(const Vec3& c0, double r0, const Vec3& c1, double r1, const Vec3& c2,
+  double r2, Vec3& plus, Vec3& minus)
+{
+  Vec3 normal, g;
+  double doubleArea = 0.0;
+  if (!slabPlane(c0, r0, c1, r1, c2, r2, normal, g, doubleArea) ||
+    g.squaredNorm() >= 1.0 - kTangentSlack)
+  {
+    return false;
+  }
+  const double s = std::sqrt(1.0 - g.squaredNorm());
+  plus = -g + s * normal;
+  minus = -g - s * normal;
+  return true;
+}
+
+Footprint slabFootprint(const Vec3& v, const Vec3& c0, double r0, const Vec3& c1, double r1,
+  const Vec3& c2, double r2)
+{
+  Vec3 normal, g;
+  double area2 = 0.0;
+  if (!slabPlane(c0, r0, c1, r1, c2, r2, normal, g, area2))
   {
     // Collinear or coincident centres: the slab is its boundary cones.
     return bestBoundaryCone(v, c0, r0, c1, r1, c2, r2);
   }
-  const Vec3 normal = cross / area2;
-  // In-plane gradient g of the affine radius: g.e1 = r1 - r0, g.e2 = r2 - r0,
-  // g.N = 0. Written with cross products (dual basis) rather than the Gram
-  // determinant, which squares the conditioning of thin triangles.
-  const Vec3 g = ((r1 - r0) * e2.cross(normal) + (r2 - r0) * normal.cross(e1)) / area2;
   const double g2 = g.squaredNorm();
   if (g2 >= 1.0 - kTangentSlack)
   {
@@ -160,6 +193,8 @@ Footprint slabFootprint(const Vec3& v, const Vec3& c0, double r0, const Vec3& c1
     return bestBoundaryCone(v, c0, r0, c1, r1, c2, r2);
   }
   const double sqrtTerm = std::sqrt(1.0 - g2);
+  const Vec3 e1 = c1 - c0;
+  const Vec3 e2 = c2 - c0;
   // v = q + z N; the stationary point of ||v - x|| - r(x) over the plane.
   const double z = (v - c0).dot(normal);
   const Vec3 q = v - z * normal;

@@ -43,6 +43,14 @@ Footprint coneFootprint(const Vec3& v, const Vec3& c0, double r0, const Vec3& c1
 Footprint slabFootprint(const Vec3& v, const Vec3& c0, double r0, const Vec3& c1, double r1,
   const Vec3& c2, double r2);
 
+/// The two tangent planes of a slab (METHOD.md "Footprints"): with N the unit
+/// normal of the centres' plane ((c1 - c0) x (c2 - c0) normalised) and g the
+/// in-plane gradient of the affine radius, n = -g +- sqrt(1 - |g|^2) N
+/// (`plus` takes +). False, leaving them untouched, when the centres are
+/// collinear or coincident or |g| >= 1 (no tangent planes).
+bool slabTangentNormals(const Vec3& c0, double r0, const Vec3& c1, double r1, const Vec3& c2,
+  double r2, Vec3& plus, Vec3& minus);
+
 /// Footprint of v on primitive `p` of a mesh given by centres and radii.
 Footprint primitiveFootprint(const Vec3& v, const Primitive& p, const std::vector<Vec3>& centers,
   const std::vector<double>& radii);

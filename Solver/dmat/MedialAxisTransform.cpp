@@ -1,6 +1,7 @@
 #include "dmat/MedialAxisTransform.h"
 
 #include "dmat/Correspondence.h"
+#include "dmat/Footprint.h"
 #include "dmat/FrameFitter.h"
 #include "dmat/ReconstructionError.h"
 #include "dmat/SequenceFitter.h"
@@ -67,28 +68,14 @@ std::vector<SphereQuadric> slabTangentQuadrics(const MedialMesh& mesh)
   std::vector<SphereQuadric> quadrics(mesh.centers.size());
   for (const Triangle& t : mesh.triangles)
   {
-    const Vec3& c0 = mesh.centers[t[0]];
-    const Vec3 e1 = mesh.centers[t[1]] - c0;
-    const Vec3 e2 = mesh.centers[t[2]] - c0;
-    const Vec3 cross = e1.cross(e2);
-    const double area2 = cross.norm();
-    if (!(area2 > 1e-12 * std::max(e1.squaredNorm(), e2.squaredNorm())))
+    Vec3 plus, minus;
+    if (!slabTangentNormals(mesh.centers[t[0]], mesh.radii[t[0]], mesh.centers[t[1]],
+          mesh.radii[t[1]], mesh.centers[t[2]], mesh.radii[t[2]], plus, minus))
     {
-      continue; // collinear: no tangent planes
+      continue; // no tangent planes
     }
-    const Vec3 normal = cross / area2;
-    // In-plane gradient of the radius (as in slabFootprint).
-    const double r0 = mesh.radii[t[0]];
-    const Vec3 g = ((mesh.radii[t[1]] - r0) * e2.cross(normal) +
-                     (mesh.radii[t[2]] - r0) * normal.cross(e1)) / area2;
-    const double g2 = g.squaredNorm();
-    if (!(g2 < 1.0))
+    for (const Vec3& n : {plus, minus})
     {
-      continue;
-    }
-    for (double side : {1.0, -1.0})
-    {
-      const Vec3 n = -g + side * std::sqrt(1.0 - g2) * normal;
       for (int k : t)
       {
         quadrics[k].addTangentPlane(mesh.centers[k] + mesh.radii[k] * n, n);
