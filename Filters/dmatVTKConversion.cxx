@@ -193,13 +193,4 @@ bool toTriangleSurface(vtkPolyData* input, dmat::TriangleSurface& surface, std::
   return true;
 }
 
-bool toVertices(vtkPolyData* input, std::vector<dmat::Vec3>& vertices)
-{
-  if (!input || static_cast<std::size_t>(input->GetNumberOfPoints()) != vertices.size())
-  {
-    return false;
-  }
-  vertices = pointsOf(input);
-  return true;
-}
 } // namespace dmat_vtk

@@ -35,9 +35,6 @@ vtkSmartPointer<vtkPolyData> toPolyData(const dmat::MedialMesh& mesh);
 /// three points) or non-finite coordinates.
 bool toTriangleSurface(vtkPolyData* input, dmat::TriangleSurface& surface, std::string& error);
 
-/// Only the vertex positions (the connectivity is known to be that of
-/// `reference`); returns false if the point count differs.
-bool toVertices(vtkPolyData* input, std::vector<dmat::Vec3>& vertices);
 } // namespace dmat_vtk
 
 #endif
