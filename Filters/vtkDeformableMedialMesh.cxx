@@ -281,7 +281,9 @@ int vtkDeformableMedialMesh::RequestData(
           // reference frame, with NumberOfSpheres spheres.
           dmat::MedialAxisParameters mat;
           mat.targetSpheres = this->NumberOfSpheres;
-          in.reference = dmat::medialAxisTransform(surface, mat).mesh;
+          in.reference = dmat::medialAxisTransform(surface, mat,
+            [this]() { return this->GetAbortExecute() != 0; })
+                           .mesh;
         }
         dmat::FitParameters parameters;
         parameters.arapWeight = this->ARAPWeight;

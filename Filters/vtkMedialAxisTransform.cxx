@@ -2,6 +2,7 @@
 
 #include "dmatVTKConversion.h"
 
+#include "dmat/FrameFitter.h"
 #include "dmat/MedialAxisTransform.h"
 
 #include <vtkInformation.h>
@@ -34,8 +35,22 @@ int vtkMedialAxisTransform::RequestData(
   try
   {
     const dmat::MedialAxisResult result = dmat::medialAxisTransform(
-      surface, parameters, [this]() { return this->GetAbortExecute() != 0; });
+      surface, parameters, [this]() { return this->GetAbortExecute() != 0; },
+      [this](double fraction) { this->UpdateProgress(fraction); });
+    if (result.mesh.sphereCount() < this->NumberOfSpheres)
+    {
+      vtkWarningMacro(<< "The medial mesh has " << result.mesh.sphereCount()
+                      << " spheres, fewer than the " << this->NumberOfSpheres
+                      << " asked for: the surface's initial Voronoi medial mesh has "
+                      << result.initialSpheres << ".");
+    }
     output->ShallowCopy(dmat_vtk::toPolyData(result.mesh));
+  }
+  catch (const dmat::FitCancelled&)
+  {
+    vtkWarningMacro("The medial axis transform was aborted; Apply again to compute it.");
+    this->SetAbortExecute(0);
+    return 1;
   }
   catch (const std::exception& e)
   {

@@ -20,6 +20,8 @@ add_library(dmat_solver STATIC
   dmat/VoronoiMedialMesh.cpp
   dmat/MedialSimplification.cpp
   dmat/MedialAxisTransform.cpp
+  dmat/SurfaceDistance.cpp
+  dmat/EnvelopeSampling.cpp
 )
 target_include_directories(dmat_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dmat_solver PUBLIC Eigen3::Eigen)

@@ -24,6 +24,7 @@ set(DMAT_SOLVER_TESTS
   test_voronoi_medial_mesh
   test_medial_simplification
   test_medial_axis_transform
+  test_envelope_sampling
 )
 foreach(test_name IN LISTS DMAT_SOLVER_TESTS)
   add_executable(${test_name} Solver/${test_name}.cpp)

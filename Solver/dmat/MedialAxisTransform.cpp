@@ -8,7 +8,10 @@
 #include "dmat/VoronoiMedialMesh.h"
 #include "dmat/WindingNumber.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <string>
 #include <random>
 #include <stdexcept>
 
@@ -85,65 +88,267 @@ std::vector<SphereQuadric> slabTangentQuadrics(const MedialMesh& mesh)
   return quadrics;
 }
 
+std::vector<SphereQuadric> contactQuadrics(const MedialMesh& mesh,
+  const std::vector<Vec3>& samples, const std::vector<std::vector<int>>& contacts, double weight)
+{
+  if (contacts.size() != mesh.centers.size())
+  {
+    throw std::invalid_argument("contactQuadrics: one contact list per sphere is needed");
+  }
+  std::vector<SphereQuadric> quadrics(mesh.centers.size());
+  for (std::size_t k = 0; k < contacts.size(); ++k)
+  {
+    for (int i : contacts[k])
+    {
+      const Vec3 out = samples.at(i) - mesh.centers[k];
+      const double length = out.norm();
+      if (length > 0.0)
+      {
+        quadrics[k].addTangentPlane(samples[i], out / length, weight);
+      }
+    }
+  }
+  return quadrics;
+}
+
+namespace
+{
+/// One simplification (with its refinement) of the initial mesh.
+struct Candidate
+{
+  MedialMesh mesh;
+  int forcedCollapses = 0;
+  bool refined = false;
+  double meanError = 0.0;
+};
+
+Candidate simplifyAndRefine(const TriangleSurface& surface, const MedialMesh& initial,
+  const std::vector<SphereQuadric>& slabQuadrics, const std::vector<SphereQuadric>& touching,
+  double contactWeight, const MedialAxisParameters& parameters, double diagonal,
+  const std::function<bool()>& cancelled)
+{
+  std::vector<SphereQuadric> quadrics = slabQuadrics;
+  for (std::size_t k = 0; k < quadrics.size() && contactWeight > 0.0; ++k)
+  {
+    SphereQuadric weighted = touching[k];
+    weighted.A *= contactWeight;
+    weighted.b *= contactWeight;
+    weighted.c *= contactWeight;
+    quadrics[k] += weighted;
+  }
+  SimplificationParameters simplification;
+  simplification.targetSpheres = parameters.targetSpheres;
+  simplification.stabilityOffset = parameters.relativeStabilityOffset * diagonal * diagonal;
+  SimplificationResult simplified =
+    simplifyMedialMesh(initial, std::move(quadrics), simplification, cancelled);
+  Candidate c;
+  c.mesh = std::move(simplified.mesh);
+  c.forcedCollapses = simplified.forcedCollapses;
+  const std::vector<Primitive> primitives = medialPrimitives(c.mesh);
+  const auto meanError = [&](const std::vector<Vec3>& centers, const std::vector<double>& radii) {
+    return relativeErrorStats(envelopeDistances(surface.vertices, centers, radii, primitives), diagonal)
+      .mean;
+  };
+  c.meanError = meanError(c.mesh.centers, c.mesh.radii);
+  if (parameters.refine)
+  {
+    // The simplified spheres only keep their quadrics' tangent planes;
+    // fitting them to the surface (the reference frame's own fit, stage 2)
+    // pulls the envelope onto it. Kept only when it lowers the mean error.
+    // A fit that fails (a singular system on a degenerate mesh) leaves the
+    // simplified mesh as it is; cancelling still cancels.
+    const FitParameters fit;
+    FrameFit refined;
+    bool fitted = false;
+    try
+    {
+      FrameFitter fitter(c.mesh, primitives,
+        computeCorrespondences(surface.vertices, c.mesh, primitives, fit.correspondenceRule), fit);
+      refined = fitter.fit(surface.vertices, c.mesh.centers, c.mesh.radii, cancelled);
+      fitted = true;
+    }
+    catch (const FitCancelled&)
+    {
+      throw;
+    }
+    catch (const std::runtime_error&)
+    {
+    }
+    const double refinedError =
+      fitted ? meanError(refined.centers, refined.radii) : c.meanError;
+    if (fitted && refinedError < c.meanError)
+    {
+      c.mesh.centers = refined.centers;
+      c.mesh.radii = refined.radii;
+      c.meanError = refinedError;
+      c.refined = true;
+    }
+  }
+  return c;
+}
+} // namespace
+
 MedialAxisResult medialAxisTransform(const TriangleSurface& surface,
-  const MedialAxisParameters& parameters, const std::function<bool()>& cancelled)
+  const MedialAxisParameters& parameters, const std::function<bool()>& cancelled,
+  const std::function<void(double)>& progress)
 {
   validateTriangleSurface(surface, "the surface");
   if (parameters.targetSpheres < 2)
   {
-    throw std::invalid_argument("the medial axis needs at least 2 spheres");
+    throw std::invalid_argument("the medial axis needs at least 2 spheres, got " +
+      std::to_string(parameters.targetSpheres));
   }
   if (!(parameters.extraSampleRatio >= 0.0) || parameters.extraSampleRatio > 100.0)
   {
     throw std::invalid_argument("the extra sample ratio must be in [0, 100]");
   }
+  if (!(parameters.relativeStabilityOffset >= 0.0) || !std::isfinite(parameters.relativeStabilityOffset))
+  {
+    throw std::invalid_argument("the stability offset must be finite and >= 0");
+  }
+  if (parameters.contactWeights.empty() || parameters.contactWeights.size() > 8)
+  {
+    throw std::invalid_argument("the medial axis needs 1 to 8 contact weights");
+  }
+  for (double w : parameters.contactWeights)
+  {
+    if (!(w >= 0.0) || !std::isfinite(w))
+    {
+      throw std::invalid_argument("contact weights must be finite and >= 0");
+    }
+  }
+  const auto report = [&](double fraction) {
+    if (progress)
+    {
+      progress(fraction);
+    }
+  };
+  const auto checkCancelled = [&]() {
+    if (cancelled && cancelled())
+    {
+      throw FitCancelled();
+    }
+  };
+  report(0.0);
   MedialAxisResult result;
   const auto start = Clock::now();
   const std::vector<Vec3> samples = surfaceSamples(surface,
     static_cast<int>(parameters.extraSampleRatio * surface.vertices.size()), parameters.seed);
   result.sampleCount = static_cast<int>(samples.size());
   const WindingNumber winding(surface);
-  const MedialMesh initial = innerVoronoiMedialMesh(
-    samples, [&](const std::vector<Vec3>& points) { return insideMask(winding, points); });
-  result.initialSpheres = initial.sphereCount();
-  result.initialEdges = static_cast<int>(allEdges(initial).size());
-  result.initialTriangles = static_cast<int>(initial.triangles.size());
+  checkCancelled();
+  const auto insideTest = [&](const std::vector<Vec3>& points) { return insideMask(winding, points); };
+  // The initial meshes: the Voronoi medial mesh of the samples and, when the
+  // samples are in degenerate position (many flat tetrahedra: the exact grid
+  // of a box's faces, a symmetric sphere mesh, whose Voronoi faces through
+  // flat tetrahedra are lost, leaving holes in the slabs), also that of the
+  // samples jittered by a millionth of the diagonal (deterministically). The
+  // jitter cannot replace the original: on a surface of revolution it turns
+  // the exact axis into spikes that the flat-region edges avoid.
+  struct Initial
+  {
+    std::vector<Vec3> samples;
+    MedialMesh mesh;
+    VoronoiMedialMeshInfo info;
+    bool jittered = false;
+  };
+  std::vector<Initial> initials(1);
+  initials[0].samples = samples;
+  initials[0].mesh =
+    innerVoronoiMedialMesh(samples, insideTest, VoronoiMedialMeshOptions(), &initials[0].info);
+  if (initials[0].info.flatTetrahedra > parameters.maxFlatFraction * initials[0].info.tetrahedra)
+  {
+    checkCancelled();
+    Initial jittered;
+    jittered.samples = samples;
+    const double amount = 1e-6 * boundingBoxDiagonal(surface.vertices);
+    std::mt19937 rng(parameters.seed);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    for (Vec3& p : jittered.samples)
+    {
+      p += amount * Vec3(unit(rng), unit(rng), unit(rng));
+    }
+    jittered.mesh = innerVoronoiMedialMesh(
+      jittered.samples, insideTest, VoronoiMedialMeshOptions(), &jittered.info);
+    jittered.jittered = true;
+    initials.push_back(std::move(jittered));
+  }
   result.voronoiSeconds = secondsSince(start);
+  report(0.5);
+  checkCancelled();
 
   const auto simplifyStart = Clock::now();
   const double diagonal = boundingBoxDiagonal(surface.vertices);
-  SimplificationParameters simplification;
-  simplification.targetSpheres = parameters.targetSpheres;
-  simplification.stabilityOffset = parameters.relativeStabilityOffset * diagonal * diagonal;
-  SimplificationResult simplified =
-    simplifyMedialMesh(initial, slabTangentQuadrics(initial), simplification, cancelled);
-  result.forcedCollapses = simplified.forcedCollapses;
-  result.mesh = std::move(simplified.mesh);
-  result.simplifySeconds = secondsSince(simplifyStart);
-
-  if (parameters.refine)
+  std::vector<std::vector<SphereQuadric>> slabQuadrics, touching;
+  for (const Initial& initial : initials)
   {
-    // The simplified spheres only keep their slabs' tangent planes; fitting
-    // them to the surface (the reference frame's own fit) pulls the envelope
-    // onto it.
-    const auto refineStart = Clock::now();
-    const std::vector<Primitive> primitives = medialPrimitives(result.mesh);
-    FitParameters fit;
-    FrameFitter fitter(result.mesh, primitives,
-      computeCorrespondences(surface.vertices, result.mesh, primitives, fit.correspondenceRule), fit);
-    const FrameFit refined =
-      fitter.fit(surface.vertices, result.mesh.centers, result.mesh.radii, cancelled);
-    const auto meanError = [&](const std::vector<Vec3>& c, const std::vector<double>& r) {
-      return relativeErrorStats(envelopeDistances(surface.vertices, c, r, primitives), diagonal).mean;
-    };
-    if (meanError(refined.centers, refined.radii) < meanError(result.mesh.centers, result.mesh.radii))
-    {
-      result.mesh.centers = refined.centers;
-      result.mesh.radii = refined.radii;
-      result.refined = true;
-    }
-    result.refineSeconds = secondsSince(refineStart);
+    slabQuadrics.push_back(parameters.slabQuadrics
+        ? slabTangentQuadrics(initial.mesh)
+        : std::vector<SphereQuadric>(initial.mesh.centers.size()));
+    touching.push_back(
+      contactQuadrics(initial.mesh, initial.samples, initial.info.contactSamples, 1.0));
   }
+  // One candidate per (initial mesh, contact weight), in parallel (the
+  // collapses are serial): the greedy collapse order is sensitive to the
+  // weight (horse frame 0 at 200 spheres: mean 1.94e-3 .. 2.14e-3 of the
+  // diagonal over weights 0 .. 1), so the lowest-error candidate is kept.
+  const int weights = static_cast<int>(parameters.contactWeights.size());
+  const int count = weights * static_cast<int>(initials.size());
+  std::vector<Candidate> candidates(count);
+  std::vector<std::string> errors(count);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int k = 0; k < count; ++k)
+  {
+    const int i = k / weights;
+    try
+    {
+      candidates[k] = simplifyAndRefine(surface, initials[i].mesh, slabQuadrics[i], touching[i],
+        parameters.contactWeights[k % weights], parameters, diagonal, cancelled);
+    }
+    catch (const FitCancelled&)
+    {
+      errors[k] = "cancelled";
+    }
+    catch (const std::exception& e)
+    {
+      errors[k] = e.what();
+    }
+  }
+  checkCancelled();
+  for (const std::string& e : errors)
+  {
+    if (!e.empty())
+    {
+      throw std::runtime_error("medialAxisTransform: " + e);
+    }
+  }
+  // The candidate nearest the target sphere count (one whose collapses got
+  // stuck has more spheres, so a lower error that is no fair comparison),
+  // then the lowest mean error; ties to the first.
+  const auto excess = [&](const Candidate& c) {
+    return std::max(0, c.mesh.sphereCount() - parameters.targetSpheres);
+  };
+  int best = 0;
+  for (int k = 1; k < count; ++k)
+  {
+    const int e = excess(candidates[k]), b = excess(candidates[best]);
+    if (e < b || (e == b && candidates[k].meanError < candidates[best].meanError))
+    {
+      best = k;
+    }
+  }
+  const Initial& chosen = initials[best / weights];
+  result.jittered = chosen.jittered;
+  result.initialSpheres = chosen.mesh.sphereCount();
+  result.initialEdges = static_cast<int>(allEdges(chosen.mesh).size());
+  result.initialTriangles = static_cast<int>(chosen.mesh.triangles.size());
+  result.contactWeight = parameters.contactWeights[best % weights];
+  result.mesh = std::move(candidates[best].mesh);
+  result.forcedCollapses = candidates[best].forcedCollapses;
+  result.refined = candidates[best].refined;
+  result.meanError = candidates[best].meanError;
+  result.simplifySeconds = secondsSince(simplifyStart);
+  report(1.0);
   return result;
 }
 } // namespace dmat

@@ -9,6 +9,7 @@
 #include "dmat/MedialSimplification.h"
 
 #include <functional>
+#include <vector>
 
 namespace dmat
 {
@@ -26,6 +27,18 @@ struct MedialAxisParameters
   /// local/global steps (stage 2), and keep the fit when its mean error is
   /// lower.
   bool refine = true;
+  /// The initial quadrics: the slabs' tangent planes (Q-MAT's) plus, with a
+  /// weight per plane, the tangent planes at the samples each Voronoi sphere
+  /// touches. One simplification runs per weight (in parallel) and the one of
+  /// lowest mean surface-to-envelope error is kept. {0.1, 0}: measured on
+  /// horse-gallop frame 0, the rest horse and the cat at 200 spheres.
+  /// More flat tetrahedra than this share of the Delaunay tetrahedra (samples
+  /// in degenerate position) makes the transform also try the samples
+  /// jittered by 1e-6 of the diagonal, keeping the better result
+  /// (horse-gallop frame 0: 24 flat of 57k).
+  double maxFlatFraction = 1e-3;
+  bool slabQuadrics = true;
+  std::vector<double> contactWeights = {0.1, 0.0};
 };
 
 struct MedialAxisResult
@@ -37,20 +50,39 @@ struct MedialAxisResult
   int initialTriangles = 0;
   int forcedCollapses = 0;
   bool refined = false;             ///< the refinement was kept
+  bool jittered = false;            ///< the kept result is of jittered samples (maxFlatFraction)
+  double contactWeight = 0.0;       ///< the kept candidate's
+  double meanError = 0.0;           ///< its mean surface-to-envelope error / diagonal
   double voronoiSeconds = 0.0;      ///< samples, Delaunay, inside test
-  double simplifySeconds = 0.0;
-  double refineSeconds = 0.0;
+  double simplifySeconds = 0.0;     ///< simplifications and refinements
 };
 
 /// The medial mesh of a closed (or nearly closed) triangle surface with
-/// `targetSpheres` spheres. Throws std::invalid_argument for bad input (an
-/// empty or invalid surface, targetSpheres < 2, a negative sample ratio) and
-/// std::runtime_error when the surface encloses no volume.
+/// `targetSpheres` spheres; fewer when the initial Voronoi medial mesh has
+/// fewer (a sphere's samples give one sphere) or when no edge is left to
+/// collapse (separate parts): a best effort, reported by the sphere count.
+/// Holes and self-intersections are handled by the winding-number inside
+/// test (what the winding number calls inside gets spheres); non-manifold and
+/// degenerate triangles are accepted. Throws std::invalid_argument for bad
+/// input (an empty or invalid surface, NaNs, targetSpheres < 2, bad
+/// parameters), std::runtime_error when the surface encloses no volume (an
+/// open sheet, samples all coplanar), and FitCancelled when `cancelled`
+/// returns true (polled between stages and every 1000 collapses).
+/// `progress` gets fractions in [0, 1], on the calling thread.
 MedialAxisResult medialAxisTransform(const TriangleSurface& surface,
-  const MedialAxisParameters& parameters, const std::function<bool()>& cancelled = {});
+  const MedialAxisParameters& parameters, const std::function<bool()>& cancelled = {},
+  const std::function<void(double)>& progress = {});
 
 /// Q-MAT's initial quadrics: every sphere gets the two tangent planes of each
 /// slab it belongs to, through its own point of tangency, so a collapse keeps
 /// the slabs' boundary surfaces where they are.
 std::vector<SphereQuadric> slabTangentQuadrics(const MedialMesh& mesh);
+
+/// The tangent planes where each sphere touches the surface: for sphere k,
+/// the plane through every sample contacts[k][i] normal to the sphere there
+/// (so the initial sphere has zero error), each of weight `weight`. Without
+/// them a sphere in no slab (on a tube's axis) has no quadric, and its
+/// collapses cannot tell where its end caps are.
+std::vector<SphereQuadric> contactQuadrics(const MedialMesh& mesh,
+  const std::vector<Vec3>& samples, const std::vector<std::vector<int>>& contacts, double weight);
 } // namespace dmat

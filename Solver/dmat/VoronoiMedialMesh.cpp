@@ -187,6 +187,123 @@ std::vector<Edge> voronoiEdges(const Tetrahedralization& dt, const std::vector<i
   return edges;
 }
 
+/// Voronoi edges through regions of flat tetrahedra. Four cocircular samples
+/// (the rings of a surface of revolution, the grid of a box's face) make flat
+/// tetrahedra whose dual is a segment of the circle's axis, joining the
+/// Voronoi vertices on either side: spheres through every sample of the
+/// region (within `tolerance`). So the distinct inner spheres around one
+/// connected flat region that pass through all its samples are joined
+/// pairwise (up to `maxSpheres` of them; a region touching more is left open
+/// rather than turned into a clique), but only where an edge is missing: when
+/// it joins two otherwise unconnected parts of the complex, or continues a
+/// curve (an end has fewer than 2 edges: a tube's axis, a torus's loop).
+/// Where the complex is already connected such edges only add redundant
+/// cycles, which made the simplified horse worse (mean 2.17e-3 instead of
+/// 2.00e-3 of the diagonal at 200 spheres). A nearly flat sliver of samples
+/// in general position passes no such test and adds nothing. Appended to
+/// `edges`.
+void addFlatRegionEdges(const Tetrahedralization& dt, const std::vector<Vec3>& samples,
+  const std::vector<Skip>& skip, const std::vector<int>& tetSphere, const MedialMesh& mesh,
+  double tolerance, std::vector<Edge>& edges, std::size_t maxSpheres = 4)
+{
+  const int count = static_cast<int>(dt.tetrahedra.size());
+  UnionFind regions(count);
+  bool anyFlat = false;
+  for (int t = 0; t < count; ++t)
+  {
+    if (skip[t] != Skip::Flat)
+    {
+      continue;
+    }
+    anyFlat = true;
+    for (int u : dt.neighbors[t])
+    {
+      if (u >= 0 && skip[u] == Skip::Flat)
+      {
+        regions.unite(t, u);
+      }
+    }
+  }
+  if (!anyFlat)
+  {
+    return;
+  }
+  std::vector<std::vector<int>> around(count);
+  std::vector<std::vector<int>> regionSamples(count);
+  for (int t = 0; t < count; ++t)
+  {
+    if (skip[t] != Skip::Flat)
+    {
+      continue;
+    }
+    const int region = regions.find(t);
+    regionSamples[region].insert(
+      regionSamples[region].end(), dt.tetrahedra[t].begin(), dt.tetrahedra[t].end());
+    for (int u : dt.neighbors[t])
+    {
+      if (u >= 0 && tetSphere[u] >= 0)
+      {
+        around[region].push_back(tetSphere[u]);
+      }
+    }
+  }
+  const auto throughAll = [&](int sphere, const std::vector<int>& region) {
+    for (int i : region)
+    {
+      if (std::abs((samples[i] - mesh.centers[sphere]).norm() - mesh.radii[sphere]) > tolerance)
+      {
+        return false;
+      }
+    }
+    return true;
+  };
+  for (int region = 0; region < count; ++region)
+  {
+    std::vector<int>& spheres = around[region];
+    std::sort(spheres.begin(), spheres.end());
+    spheres.erase(std::unique(spheres.begin(), spheres.end()), spheres.end());
+    spheres.erase(std::remove_if(spheres.begin(), spheres.end(),
+                    [&](int k) { return !throughAll(k, regionSamples[region]); }),
+      spheres.end());
+  }
+  UnionFind components(static_cast<int>(mesh.centers.size()));
+  std::vector<int> degree(mesh.centers.size(), 0);
+  std::unordered_set<std::uint64_t> seen;
+  for (const Edge& e : edges)
+  {
+    components.unite(e[0], e[1]);
+    ++degree[e[0]];
+    ++degree[e[1]];
+    seen.insert(edgeKey(e[0], e[1]));
+  }
+  for (std::vector<int>& spheres : around)
+  {
+    std::sort(spheres.begin(), spheres.end());
+    spheres.erase(std::unique(spheres.begin(), spheres.end()), spheres.end());
+    if (spheres.size() < 2 || spheres.size() > maxSpheres)
+    {
+      continue;
+    }
+    for (std::size_t i = 0; i < spheres.size(); ++i)
+    {
+      for (std::size_t j = i + 1; j < spheres.size(); ++j)
+      {
+        const int a = spheres[i];
+        const int b = spheres[j];
+        const bool joins = components.find(a) != components.find(b);
+        const bool extendsCurve = degree[a] < 2 || degree[b] < 2;
+        if ((joins || extendsCurve) && seen.insert(edgeKey(a, b)).second)
+        {
+          components.unite(a, b);
+          ++degree[a];
+          ++degree[b];
+          edges.push_back(Edge{a, b});
+        }
+      }
+    }
+  }
+}
+
 /// The spheres around Delaunay edge (a, b) of tetrahedron t, in cyclic order,
 /// into `cycle`; false unless t is the cycle's lowest tetrahedron and every
 /// tetrahedron of a closed cycle has a sphere (so each bounded all-inner
@@ -362,7 +479,7 @@ std::optional<Circumsphere> tetrahedronCircumsphere(
 }
 
 MedialMesh innerVoronoiMedialMesh(const std::vector<Vec3>& samples, const InsideTest& inside,
-  const VoronoiMedialMeshOptions& options)
+  const VoronoiMedialMeshOptions& options, VoronoiMedialMeshInfo* info)
 {
   if (samples.size() < 4)
   {
@@ -458,7 +575,28 @@ MedialMesh innerVoronoiMedialMesh(const std::vector<Vec3>& samples, const Inside
       }
     }
   }
+  if (info)
+  {
+    info->tetrahedra = tetCount;
+    info->flatTetrahedra = static_cast<int>(std::count(skip.begin(), skip.end(), Skip::Flat));
+    std::vector<std::vector<int>>* contactSamples = &info->contactSamples;
+    contactSamples->assign(mesh.centers.size(), {});
+    for (int t = 0; t < tetCount; ++t)
+    {
+      if (tetSphere[t] >= 0)
+      {
+        std::vector<int>& contacts = (*contactSamples)[tetSphere[t]];
+        contacts.insert(contacts.end(), dt.tetrahedra[t].begin(), dt.tetrahedra[t].end());
+      }
+    }
+    for (std::vector<int>& contacts : *contactSamples)
+    {
+      std::sort(contacts.begin(), contacts.end());
+      contacts.erase(std::unique(contacts.begin(), contacts.end()), contacts.end());
+    }
+  }
   mesh.edges = voronoiEdges(dt, tetSphere, merged);
+  addFlatRegionEdges(dt, samples, skip, tetSphere, mesh, 1e-9 * diagonal, mesh.edges);
   mesh.triangles = voronoiTriangles(dt, tetSphere, merged);
   return mesh;
 }

@@ -33,6 +33,16 @@ struct VoronoiMedialMeshOptions
   double mergeTolerance = 1e-12;
 };
 
+/// What innerVoronoiMedialMesh can report besides the mesh.
+struct VoronoiMedialMeshInfo
+{
+  /// For each sphere, the sorted indices of the samples on it (its
+  /// tetrahedra's vertices): where it touches the surface.
+  std::vector<std::vector<int>> contactSamples;
+  int tetrahedra = 0;     ///< of the Delaunay tetrahedralization, far points included
+  int flatTetrahedra = 0; ///< skipped by minShape (cocircular samples)
+};
+
 /// A tetrahedron's circumsphere.
 struct Circumsphere
 {
@@ -61,7 +71,13 @@ std::optional<Circumsphere> tetrahedronCircumsphere(
 ///   Voronoi neighbours are all outer or skipped). Ordered by their lowest
 ///   tetrahedron index.
 /// - edges: the Voronoi edges (dual of an inner Delaunay triangle) joining two
-///   distinct inner spheres, each once as (min, max), first-seen order.
+///   distinct inner spheres, each once as (min, max), first-seen order; then
+///   the edges through regions of flat tetrahedra: cocircular samples (the
+///   rings of a surface of revolution) make flat tetrahedra whose dual is a
+///   segment of the circle's axis, so the distinct inner spheres next to one
+///   connected flat region (and through all its samples) are joined when
+///   there are 2 to 4 of them and the edge joins two unconnected parts or
+///   continues a curve (an end has fewer than 2 edges).
 /// - triangles: every bounded Voronoi face (dual of a Delaunay edge: the cycle
 ///   of tetrahedra around it) whose vertices are all inner spheres, with
 ///   consecutive repeats removed, fan-triangulated from its first vertex when
@@ -71,11 +87,13 @@ std::optional<Circumsphere> tetrahedronCircumsphere(
 /// Skipped tetrahedra leave holes: a Voronoi face through one is not
 /// triangulated, and an edge to one is missing (flat ones are rare outside
 /// grid-like input: 117 of 347k tetrahedra for 50k samples of the horse).
+/// `info`, when given, receives the contact samples and the counts above.
 /// Deterministic. The result passes validateMedialMesh. Throws
 /// std::invalid_argument for fewer than 4 samples or when `inside` returns the
 /// wrong count, std::runtime_error when no tetrahedron has a usable
 /// circumsphere (coplanar samples) or no sphere is inner, and as
 /// delaunayTetrahedralization does.
 MedialMesh innerVoronoiMedialMesh(const std::vector<Vec3>& samples, const InsideTest& inside,
-  const VoronoiMedialMeshOptions& options = VoronoiMedialMeshOptions());
+  const VoronoiMedialMeshOptions& options = VoronoiMedialMeshOptions(),
+  VoronoiMedialMeshInfo* info = nullptr);
 } // namespace dmat

@@ -1,5 +1,8 @@
 #include "TestSupport.h"
 
+#include <array>
+#include <map>
+
 #include <filesystem>
 #include <random>
 
@@ -182,4 +185,139 @@ std::vector<Vec3> randomPoints(std::mt19937& rng, int n, double extent)
   return points;
 }
 
+} // namespace dmat_test
+
+namespace dmat_test
+{
+dmat::TriangleSurface sphereSurface(const Vec3& center, double radius, int subdivisions)
+{
+  const double g = (1.0 + std::sqrt(5.0)) / 2.0;
+  std::vector<Vec3> v = {{-1, g, 0}, {1, g, 0}, {-1, -g, 0}, {1, -g, 0}, {0, -1, g}, {0, 1, g},
+    {0, -1, -g}, {0, 1, -g}, {g, 0, -1}, {g, 0, 1}, {-g, 0, -1}, {-g, 0, 1}};
+  std::vector<dmat::Triangle> f = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11},
+    {1, 5, 9}, {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6},
+    {3, 6, 8}, {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+  for (Vec3& p : v)
+  {
+    p.normalize();
+  }
+  for (int level = 0; level < subdivisions; ++level)
+  {
+    std::map<std::pair<int, int>, int> midpoints;
+    const auto midpoint = [&](int a, int b) {
+      const auto key = std::minmax(a, b);
+      const auto found = midpoints.find(key);
+      if (found != midpoints.end())
+      {
+        return found->second;
+      }
+      v.push_back((v[a] + v[b]).normalized());
+      midpoints.emplace(key, static_cast<int>(v.size()) - 1);
+      return static_cast<int>(v.size()) - 1;
+    };
+    std::vector<dmat::Triangle> finer;
+    for (const dmat::Triangle& t : f)
+    {
+      const int ab = midpoint(t[0], t[1]), bc = midpoint(t[1], t[2]), ca = midpoint(t[2], t[0]);
+      finer.push_back({t[0], ab, ca});
+      finer.push_back({t[1], bc, ab});
+      finer.push_back({t[2], ca, bc});
+      finer.push_back({ab, bc, ca});
+    }
+    f = std::move(finer);
+  }
+  dmat::TriangleSurface s;
+  for (const Vec3& p : v)
+  {
+    s.vertices.push_back(center + radius * p);
+  }
+  s.triangles = std::move(f);
+  return s;
+}
+
+dmat::TriangleSurface boxSurface(const Vec3& lo, const Vec3& hi, double cell)
+{
+  dmat::TriangleSurface s;
+  std::map<std::array<long, 3>, int> index; // grid point -> vertex, shared along edges
+  std::array<int, 3> cells;
+  for (int a = 0; a < 3; ++a)
+  {
+    cells[a] = std::max(1, static_cast<int>(std::lround((hi[a] - lo[a]) / cell)));
+  }
+  const auto vertex = [&](std::array<long, 3> g) {
+    const auto found = index.find(g);
+    if (found != index.end())
+    {
+      return found->second;
+    }
+    Vec3 p;
+    for (int a = 0; a < 3; ++a)
+    {
+      p[a] = lo[a] + (hi[a] - lo[a]) * static_cast<double>(g[a]) / cells[a];
+    }
+    s.vertices.push_back(p);
+    index.emplace(g, static_cast<int>(s.vertices.size()) - 1);
+    return static_cast<int>(s.vertices.size()) - 1;
+  };
+  for (int normal = 0; normal < 3; ++normal)
+  {
+    const int u = (normal + 1) % 3, w = (normal + 2) % 3; // (u, w, normal) right-handed
+    for (int side = 0; side < 2; ++side)
+    {
+      for (long i = 0; i < cells[u]; ++i)
+      {
+        for (long j = 0; j < cells[w]; ++j)
+        {
+          const auto at = [&](long di, long dj) {
+            std::array<long, 3> g;
+            g[normal] = side ? cells[normal] : 0;
+            g[u] = i + di;
+            g[w] = j + dj;
+            return vertex(g);
+          };
+          const int a = at(0, 0), b = at(1, 0), c = at(1, 1), d = at(0, 1);
+          if (side) // outward +normal: counter-clockwise in (u, w)
+          {
+            s.triangles.push_back({a, b, c});
+            s.triangles.push_back({a, c, d});
+          }
+          else
+          {
+            s.triangles.push_back({a, c, b});
+            s.triangles.push_back({a, d, c});
+          }
+        }
+      }
+    }
+  }
+  return s;
+}
+
+dmat::TriangleSurface torusSurface(const Vec3& center, double major, double minor, int around, int tube)
+{
+  const double pi = std::acos(-1.0);
+  dmat::TriangleSurface s;
+  for (int i = 0; i < around; ++i)
+  {
+    const double theta = 2.0 * pi * i / around;
+    const Vec3 radial(std::cos(theta), std::sin(theta), 0.0);
+    for (int j = 0; j < tube; ++j)
+    {
+      const double phi = 2.0 * pi * j / tube;
+      s.vertices.push_back(center + (major + minor * std::cos(phi)) * radial +
+        minor * std::sin(phi) * Vec3::UnitZ());
+    }
+  }
+  const auto at = [&](int i, int j) { return (i % around) * tube + (j % tube); };
+  for (int i = 0; i < around; ++i)
+  {
+    for (int j = 0; j < tube; ++j)
+    {
+      // d/dtheta x d/dphi points outward.
+      s.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+      s.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+  }
+  return s;
+}
 } // namespace dmat_test

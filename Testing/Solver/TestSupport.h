@@ -48,6 +48,20 @@ namespace dmat_test
 dmat::TriangleSurface capsuleSurface(const dmat::Vec3& c0, double r0, const dmat::Vec3& c1,
   double r1, int rings, int segments);
 
+/// A closed outward-oriented icosphere: the icosahedron subdivided
+/// `subdivisions` times, its vertices projected onto the sphere.
+dmat::TriangleSurface sphereSurface(const dmat::Vec3& center, double radius, int subdivisions);
+
+/// A closed outward-oriented box [lo, hi], each face a grid of cells of about
+/// `cell` side (at least one cell per side).
+dmat::TriangleSurface boxSurface(const dmat::Vec3& lo, const dmat::Vec3& hi, double cell);
+
+/// A closed outward-oriented torus about the z axis through `center`: tube
+/// radius `minor` around the circle of radius `major`, `around` segments
+/// along that circle and `tube` around the tube.
+dmat::TriangleSurface torusSurface(
+  const dmat::Vec3& center, double major, double minor, int around, int tube);
+
 /// The rotation by `angle` radians about unit `axis`.
 dmat::Mat3 rotationAbout(const dmat::Vec3& axis, double angle);
 
