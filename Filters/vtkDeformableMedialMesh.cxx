@@ -10,6 +10,7 @@
 #include <vtkDemandDrivenPipeline.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
+#include <vtkExecutive.h>
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
 #include <vtkIntArray.h>
@@ -173,8 +174,25 @@ int vtkDeformableMedialMesh::RequestInformation(
 namespace
 {
 /// The time a downstream consumer asked for on the medial mesh or surface port.
-bool requestedTime(vtkInformationVector* outputVector, double& t)
+/// The time the request asks for: that of the output port it came from
+/// (FROM_OUTPUT_PORT), else the first of ports 0 and 1 that has one. The
+/// requesting port comes first because the other port keeps the time of its
+/// own last request, which may be another frame's.
+bool requestedTime(vtkInformation* request, vtkInformationVector* outputVector, double& t)
 {
+  if (request && request->Has(vtkExecutive::FROM_OUTPUT_PORT()))
+  {
+    const int from = request->Get(vtkExecutive::FROM_OUTPUT_PORT());
+    if (from >= 0 && from < outputVector->GetNumberOfInformationObjects())
+    {
+      vtkInformation* outInfo = outputVector->GetInformationObject(from);
+      if (outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP()))
+      {
+        t = outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP());
+        return true;
+      }
+    }
+  }
   for (int port = 0; port < 2; ++port)
   {
     vtkInformation* outInfo = outputVector->GetInformationObject(port);
@@ -190,11 +208,11 @@ bool requestedTime(vtkInformationVector* outputVector, double& t)
 } // namespace
 
 int vtkDeformableMedialMesh::RequestUpdateExtent(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   Internals& in = *this->Internal;
   double t = 0.0;
-  in.requestedIndex = requestedTime(outputVector, t) ? in.indexOf(t) : 0;
+  in.requestedIndex = requestedTime(request, outputVector, t) ? in.indexOf(t) : 0;
   const vtkMTimeType key = pipelineKey(this);
   if (!in.fitting && (!in.haveFit || key != in.fitKey))
   {
@@ -400,6 +418,8 @@ int vtkDeformableMedialMesh::RequestData(
   auto maxColumn = column(vtkSmartPointer<vtkDoubleArray>::New(), "MaxError");
   auto iterationColumn = column(vtkSmartPointer<vtkIntArray>::New(), "Iterations");
   auto energyColumn = column(vtkSmartPointer<vtkDoubleArray>::New(), "Energy");
+  // 1 where stage 2 ran away and the frame kept its stage-1 fit.
+  auto droppedColumn = column(vtkSmartPointer<vtkIntArray>::New(), "Stage2Dropped");
   for (int k = 0; k < count; ++k)
   {
     const dmat::FrameResult& f = result.frames[k];
@@ -410,6 +430,7 @@ int vtkDeformableMedialMesh::RequestData(
     maxColumn->SetValue(k, f.errors.max);
     iterationColumn->SetValue(k, f.iterations);
     energyColumn->SetValue(k, f.energy);
+    droppedColumn->SetValue(k, f.stage2Rejected ? 1 : 0);
   }
   tableOutput->GetFieldData()->AddArray(fitCount);
   return 1;

@@ -69,7 +69,7 @@
           the medial axis transform when no ReferenceMedialMesh is given.
         </Documentation>
       </IntVectorProperty>
-      <DoubleVectorProperty name="ARAPWeight" command="SetARAPWeight" number_of_elements="1"
+      <DoubleVectorProperty name="ARAPWeight" label="ARAP Weight" command="SetARAPWeight" number_of_elements="1"
                             default_values="1.0">
         <DoubleRangeDomain name="range" min="0.0001" max="10000" />
         <Documentation>

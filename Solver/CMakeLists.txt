@@ -41,3 +41,6 @@ add_executable(dmat-fit tools/dmat_fit.cpp)
 target_link_libraries(dmat-fit PRIVATE dmat_solver)
 add_executable(dmat-mat tools/dmat_mat.cpp)
 target_link_libraries(dmat-mat PRIVATE dmat_solver)
+
+include(GNUInstallDirs)
+install(TARGETS dmat-fit dmat-mat RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -6,7 +6,8 @@ target_link_libraries(dmat_test_support PUBLIC dmat_solver GTest::gtest)
 target_include_directories(dmat_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/Solver)
 target_compile_definitions(dmat_test_support PUBLIC
   DMAT_SHARED_DATA_DIR="${DMAT_SHARED_DATA_DIR}"
-  DMAT_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  DMAT_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  DMAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # One GoogleTest executable per Solver area; each registers its cases with ctest.
 # The command-line test runs dmat-fit, so it depends on it.

@@ -434,7 +434,37 @@ bool CenterRadiusSolver::solve(const ArapModel& model, const FrameMoments& momen
   ldlt_.factorize(matrix_);
   if (ldlt_.info() != Eigen::Success)
   {
-    return false;
+    // Only semi-definite: E does not determine some combination of the
+    // unknowns (for instance a slab whose vertices all lie on one side, with
+    // the whole mesh: moving every centre along its normal while shrinking
+    // the radii leaves E unchanged). A pull of every unknown to its current
+    // value, a billionth of the mean diagonal, picks the solution nearest the
+    // current state and changes nothing measurable elsewhere.
+    double diagonal = 0.0;
+    for (int k = 0; k < matrix_.rows(); ++k)
+    {
+      diagonal += std::abs(matrix_.coeff(k, k));
+    }
+    const double mu = 1e-9 * std::max(diagonal / std::max<Eigen::Index>(matrix_.rows(), 1), 1e-300);
+    for (int l = 0; l < model.sphereCount; ++l)
+    {
+      for (int d = 0; d < 3; ++d)
+      {
+        matrix_.coeffRef(centerIndex_[l] + d, centerIndex_[l] + d) += mu;
+        rhs[centerIndex_[l] + d] += mu * centers[l][d];
+      }
+      if (radiusIndex_[l] >= 0)
+      {
+        matrix_.coeffRef(radiusIndex_[l], radiusIndex_[l]) += mu;
+        rhs[radiusIndex_[l]] += mu * radii[l];
+      }
+    }
+    ldlt_.factorize(matrix_);
+    ++regularizedCount_;
+    if (ldlt_.info() != Eigen::Success)
+    {
+      return false;
+    }
   }
   const Eigen::VectorXd x = ldlt_.solve(rhs);
   if (!x.allFinite())

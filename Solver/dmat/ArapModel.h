@@ -105,6 +105,8 @@ public:
     std::vector<double>& radii);
 
   int symbolicFactorizations() const { return symbolicCount_; }
+  /// Solves whose matrix was only semi-definite and got the regularisation.
+  int regularizedSolves() const { return regularizedCount_; }
 
 private:
   void buildPattern(const ArapModel& model, const std::vector<char>& radiusFixed);
@@ -118,5 +120,6 @@ private:
   std::vector<std::array<std::array<int, 6>, 9>> couplingOffsets_;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt_;
   int symbolicCount_ = 0;
+  int regularizedCount_ = 0;
 };
 } // namespace dmat

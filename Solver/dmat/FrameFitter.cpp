@@ -1,5 +1,7 @@
 #include "dmat/FrameFitter.h"
 
+#include "dmat/ReconstructionError.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -38,6 +40,52 @@ bool converged(double before, double after, double tolerance)
   return (before - after) <= tolerance * before;
 }
 } // namespace
+
+double sampledEnvelopeError(const std::vector<Vec3>& vertices, const std::vector<Vec3>& centers,
+  const std::vector<double>& radii, const std::vector<Primitive>& primitives)
+{
+  const std::size_t step = std::max<std::size_t>(1, vertices.size() / 1000);
+  std::vector<Vec3> sample;
+  for (std::size_t i = 0; i < vertices.size(); i += step)
+  {
+    sample.push_back(vertices[i]);
+  }
+  const std::vector<double> d = envelopeDistances(sample, centers, radii, primitives);
+  double sum = 0.0;
+  for (double x : d)
+  {
+    sum += x;
+  }
+  return d.empty() ? 0.0 : sum / static_cast<double>(d.size());
+}
+
+bool envelopeRanAway(const std::vector<Vec3>& vertices, const std::vector<Vec3>& centers,
+  const std::vector<double>& radii, const std::vector<double>& radiusBounds)
+{
+  Vec3 lo = vertices.front(), hi = lo;
+  for (const Vec3& v : vertices)
+  {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  const Vec3 margin = Vec3::Constant(0.1 * (hi - lo).norm());
+  lo -= margin;
+  hi += margin;
+  for (std::size_t l = 0; l < centers.size(); ++l)
+  {
+    if (l < radiusBounds.size() && radii[l] <= radiusBounds[l] * (1.0 + 1e-9))
+    {
+      continue; // held at its positivity bound: as small as it may be
+    }
+    const Vec3 r = Vec3::Constant(radii[l]);
+    if (!((centers[l] - r).cwiseMax(lo) == centers[l] - r) ||
+      !((centers[l] + r).cwiseMin(hi) == centers[l] + r))
+    {
+      return true;
+    }
+  }
+  return false;
+}
 
 bool FrameFitter::radiusGlobalStep(const FrameMoments& moments,
   const std::vector<Vec3>& vertices, double energyBefore, FrameFit& state)
@@ -188,7 +236,28 @@ FrameFit FrameFitter::fit(const std::vector<Vec3>& vertices, const std::vector<V
   runStage(false, state.stage1Iterations);
   if (parameters_.optimizeRadii)
   {
+    const FrameFit afterStage1 = state;
     runStage(true, state.stage2Iterations);
+    if (envelopeRanAway(vertices, state.centers, state.radii, radiusBounds_) ||
+      sampledEnvelopeError(vertices, state.centers, state.radii, model_.primitives) >
+        1.5 * sampledEnvelopeError(vertices, afterStage1.centers, afterStage1.radii, model_.primitives))
+    {
+      // E does not see every direction of stage 2 (a slab's spheres can
+      // inflate along its tangent planes at no cost where few vertices
+      // correspond, e.g. 200 spheres on a 626-vertex tube), so the envelope
+      // can run away from the frame: outside it, or to 1.5 times stage 1's
+      // error (measured on at most 1000 vertices). Then the frame keeps
+      // stage 1's result. On horse-gallop stage 2 stays within 0.3% of
+      // stage 1's error and is never dropped.
+      // energyHistory keeps stage 2's steps (what was tried); energy is the
+      // kept state's.
+      const int iterations = state.stage2Iterations;
+      std::vector<double> history = std::move(state.energyHistory);
+      state = afterStage1;
+      state.energyHistory = std::move(history);
+      state.stage2Iterations = iterations;
+      state.stage2Rejected = true;
+    }
   }
   for (int l = 0; l < model_.sphereCount; ++l)
   {

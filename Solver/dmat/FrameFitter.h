@@ -33,7 +33,24 @@ struct FrameFit
   int boundedSteps = 0;
   /// Radii at the bound (within 1e-12 relative) in the final result.
   int radiiAtBound = 0;
+  /// Stage 2 let the envelope run away (envelopeRanAway, or 1.5 times stage
+  /// 1's sampledEnvelopeError) and its result was dropped: the frame's
+  /// spheres are stage 1's.
+  bool stage2Rejected = false;
 };
+
+/// The mean distance to the envelope of every k-th vertex (at most 1000 of
+/// them): a cheap check that a stage did not make the fit worse.
+double sampledEnvelopeError(const std::vector<Vec3>& vertices, const std::vector<Vec3>& centers,
+  const std::vector<double>& radii, const std::vector<Primitive>& primitives);
+
+/// True when a sphere (centre +- radius, per axis) leaves the vertices'
+/// bounding box grown by a tenth of its diagonal on every side: no medial
+/// sphere of the frame can, so the fit has run along a direction E does not
+/// constrain. Spheres at their positivity bound (radiusBounds, when given)
+/// are not counted: they are as small as they may be.
+bool envelopeRanAway(const std::vector<Vec3>& vertices, const std::vector<Vec3>& centers,
+  const std::vector<double>& radii, const std::vector<double>& radiusBounds = {});
 
 class FrameFitter
 {

@@ -184,6 +184,7 @@ const FrameResult& SequenceFit::fitFrame(
   out.energy = fit.energy;
   out.boundedSteps = fit.boundedSteps;
   out.radiiAtBound = fit.radiiAtBound;
+  out.stage2Rejected = fit.stage2Rejected;
   result_.frames[k] = std::move(out);
   return result_.frames[k];
 }

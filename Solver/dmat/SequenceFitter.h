@@ -40,6 +40,7 @@ struct FrameResult
   double energy = 0.0;
   int boundedSteps = 0;
   int radiiAtBound = 0;
+  bool stage2Rejected = false; ///< stage 2 ran away and the frame kept stage 1 (FrameFit)
   double fitSeconds = 0.0;
   double errorSeconds = 0.0;
 };

@@ -240,15 +240,15 @@ void writeOutputs(const Options& o, const dmat::MedialMesh& reference,
   {
     throw std::runtime_error("cannot write '" + csvPath + "'");
   }
-  csv << "frame,mean,rms,max,iterations,energy\n";
+  csv << "frame,mean,rms,max,iterations,energy,stage2_dropped\n";
   char line[256];
   for (const dmat::FrameResult& f : result.frames)
   {
     char name[32];
     std::snprintf(name, sizeof(name), "frame_%04d.ma", f.frame);
     dmat::writeMaFile((dir / name).string(), dmat::fittedMedialMesh(reference, f));
-    std::snprintf(line, sizeof(line), "%d,%.9g,%.9g,%.9g,%d,%.12g\n", f.frame, f.errors.mean,
-      f.errors.rms, f.errors.max, f.iterations, f.energy);
+    std::snprintf(line, sizeof(line), "%d,%.9g,%.9g,%.9g,%d,%.12g,%d\n", f.frame, f.errors.mean,
+      f.errors.rms, f.errors.max, f.iterations, f.energy, f.stage2Rejected ? 1 : 0);
     csv << line;
   }
   if (!csv)
@@ -310,13 +310,19 @@ int run(int argc, char** argv)
     std::printf("unfitted reference mesh on frame %d: mean %.4e rms %.4e max %.4e\n",
       o.referenceFrame, result.unfittedReferenceErrors.mean, result.unfittedReferenceErrors.rms,
       result.unfittedReferenceErrors.max);
-    std::printf("%6s %12s %12s %12s %6s %6s %14s %6s\n", "frame", "mean", "rms", "max", "it1",
-      "it2", "energy", "bound");
+    std::printf("%6s %12s %12s %12s %6s %6s %14s %6s %8s\n", "frame", "mean", "rms", "max", "it1",
+      "it2", "energy", "bound", "stage2");
+    int dropped = 0;
     for (const dmat::FrameResult& f : result.frames)
     {
-      std::printf("%6d %12.4e %12.4e %12.4e %6d %6d %14.6e %6d\n", f.frame, f.errors.mean,
+      std::printf("%6d %12.4e %12.4e %12.4e %6d %6d %14.6e %6d %8s\n", f.frame, f.errors.mean,
         f.errors.rms, f.errors.max, f.stage1Iterations, f.stage2Iterations, f.energy,
-        f.radiiAtBound);
+        f.radiiAtBound, f.stage2Rejected ? "dropped" : "kept");
+      dropped += f.stage2Rejected;
+    }
+    if (dropped > 0)
+    {
+      std::printf("stage 2 ran away on %d frames, which keep their stage-1 fit\n", dropped);
     }
   }
   if (o.medial.empty())

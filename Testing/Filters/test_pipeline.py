@@ -154,7 +154,35 @@ def check_sequence(name, frames, medial, reference_frame=0, weight=1.0):
         Delete(proxy)
 
 
+def check_downstream_of_the_surface_port():
+    """A filter on port 1 (Surface Error) asking for time t gets frame t,
+    even after port 0 was last updated at another time (the filter once read
+    port 0's stale UPDATE_TIME_STEP first)."""
+    print("== a Calculator on Surface Error follows its own time requests")
+    reader = OpenDataFile(t.tube_frames())
+    ma = OpenDataFile(t.tube_reference())
+    fit = DeformableMedialMesh(Input=reader, ReferenceMedialMesh=ma)
+    calc = Calculator(Input=OutputPort(fit, 1), ResultArrayName="twice",
+                      Function="RelativeReconstructionError*2")
+    steps = list(reader.TimestepValues)
+    fit.UpdatePipeline(steps[2])
+    table = sm.Fetch(fit, idx=2)
+    for k in (5, 9, 0, 11):
+        calc.UpdatePipeline(steps[k])
+        out = sm.Fetch(calc)
+        errors = out.GetPointData().GetArray("RelativeReconstructionError")
+        n = out.GetNumberOfPoints()
+        mean = sum(errors.GetValue(i) for i in range(n)) / n
+        want = table.GetColumnByName("MeanError").GetValue(k)
+        assert close(mean, want, 1e-9), (k, mean, want)
+        twice = out.GetPointData().GetArray("twice")
+        assert close(twice.GetValue(n // 2), 2.0 * errors.GetValue(n // 2), 1e-12)
+    for proxy in (calc, fit, ma, reader):
+        Delete(proxy)
+
+
 def main():
+    check_downstream_of_the_surface_port()
     check_sequence("Data/bending-tube", t.tube_frames(), t.tube_reference())
     check_sequence("Data/bending-tube, w 0.5", t.tube_frames(), t.tube_reference(), weight=0.5)
     horse = t.shared_data("horse-gallop")

@@ -87,7 +87,7 @@ TEST(DmatFitCli, WritesEveryFrameAndTheErrorTable)
   std::ifstream csv(dir + "/out/errors.csv");
   std::string header;
   std::getline(csv, header);
-  EXPECT_EQ(header, "frame,mean,rms,max,iterations,energy");
+  EXPECT_EQ(header, "frame,mean,rms,max,iterations,energy,stage2_dropped");
   int rows = 0;
   for (std::string line; std::getline(csv, line); ++rows)
   {

@@ -5,6 +5,7 @@
 #include "dmat/Footprint.h"
 #include "dmat/FrameFitter.h"
 #include "dmat/MaFile.h"
+#include "dmat/MedialAxisTransform.h"
 #include "dmat/ObjFile.h"
 #include "dmat/SequenceFitter.h"
 
@@ -392,4 +393,53 @@ TEST(Fit, AVeryLargeArapWeightMovesEachPrimitiveRigidly)
   const double rigid = edgeStretch(1e6);
   EXPECT_GT(loose, 0.02);
   EXPECT_LT(rigid, 1e-4);
+}
+
+TEST(Fit, Stage2ThatRunsAwayIsDroppedForStage1)
+{
+  // 200 spheres on the 626-vertex Data/bending-tube, built on frame 7: many
+  // slabs have few corresponding vertices, and stage 2 inflated spheres along
+  // their tangent planes at no cost in E (radii up to 5.4 on a diagonal of
+  // 4, errors of 140% of the diagonal). Those frames keep stage 1's fit, and
+  // every frame ends near the stage-1-only error.
+  std::vector<std::string> paths;
+  for (int k = 0; k < 12; ++k)
+  {
+    char name[64];
+    std::snprintf(name, sizeof(name), "/Data/bending-tube/tube_%02d.obj", k);
+    paths.push_back(std::string(DMAT_SOURCE_DIR) + name);
+  }
+  std::vector<TriangleSurface> frames;
+  for (const std::string& p : paths)
+  {
+    frames.push_back(readObjFile(p));
+  }
+  MedialAxisParameters mat;
+  mat.targetSpheres = 200;
+  const MedialMesh reference = medialAxisTransform(frames[7], mat).mesh;
+  FitParameters both;
+  FitParameters stage1;
+  stage1.optimizeRadii = false;
+  const SequenceResult withRadii = fitSequence(framesInMemory(frames), reference, 7, both);
+  const SequenceResult centresOnly = fitSequence(framesInMemory(frames), reference, 7, stage1);
+  int dropped = 0;
+  for (int k = 0; k < 12; ++k)
+  {
+    const FrameResult& f = withRadii.frames[k];
+    dropped += f.stage2Rejected;
+    EXPECT_LT(f.errors.mean, 2.0 * centresOnly.frames[k].errors.mean) << "frame " << k;
+    EXPECT_LT(f.errors.max, 0.05) << "frame " << k;
+    EXPECT_FALSE(envelopeRanAway(frames[k].vertices, fittedMedialMesh(reference, f).centers,
+      fittedMedialMesh(reference, f).radii)) << "frame " << k;
+  }
+  EXPECT_GT(dropped, 0);
+}
+
+TEST(Fit, EnvelopeRanAwayKnownAnswers)
+{
+  const std::vector<Vec3> box = {Vec3(0, 0, 0), Vec3(1, 1, 1)}; // diagonal sqrt(3)
+  EXPECT_FALSE(envelopeRanAway(box, {Vec3(0.5, 0.5, 0.5)}, {0.6}));
+  EXPECT_FALSE(envelopeRanAway(box, {Vec3(0.5, 0.5, 0.5)}, {0.5 + 0.17}));
+  EXPECT_TRUE(envelopeRanAway(box, {Vec3(0.5, 0.5, 0.5)}, {0.5 + 0.18}));
+  EXPECT_TRUE(envelopeRanAway(box, {Vec3(0.5, 0.5, 0.5), Vec3(-0.1, 0.5, 0.5)}, {0.1, 0.1}));
 }
