@@ -11,3 +11,22 @@ paraview_add_plugin(DeformableMedialAxis
     MedialMeshWriter.xml
     TriangleOBJSeriesReader.xml
   XML_DOCUMENTATION OFF)
+
+# The reference-frame study (pvpython) and its ParaView macro, next to the
+# plugin: build/lib/paraview-plugins/DeformableMedialAxis/python/, and
+# installed there (pvpython .../python/dmat_study.py finds the plugin itself).
+get_target_property(dmat_plugin_dir DeformableMedialAxis LIBRARY_OUTPUT_DIRECTORY)
+set(dmat_study_scripts dmat_study.py DeformableMedialAxisStudy.py)
+set(dmat_study_outputs)
+foreach(script IN LISTS dmat_study_scripts)
+  add_custom_command(OUTPUT "${dmat_plugin_dir}/python/${script}"
+    COMMAND "${CMAKE_COMMAND}" -E copy_if_different
+            "${CMAKE_CURRENT_SOURCE_DIR}/Python/${script}" "${dmat_plugin_dir}/python/${script}"
+    DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/Python/${script}"
+    COMMENT "Copying ${script} next to the plugin")
+  list(APPEND dmat_study_outputs "${dmat_plugin_dir}/python/${script}")
+  install(FILES "Python/${script}"
+    DESTINATION "${CMAKE_INSTALL_LIBDIR}/paraview-plugins/DeformableMedialAxis/python")
+endforeach()
+add_custom_target(dmat_study_scripts ALL DEPENDS ${dmat_study_outputs})
+set_property(GLOBAL PROPERTY DMAT_STUDY_SCRIPT "${dmat_plugin_dir}/python/dmat_study.py")

@@ -9,6 +9,7 @@ set(dmat_plugin_env
   "DMAT_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   "DMAT_BINARY_DIR=${PROJECT_BINARY_DIR}"
   "DMAT_SHARED_DATA_DIR=${DMAT_SHARED_DATA_DIR}"
+  "DMAT_PVPYTHON=${DMAT_PVPYTHON}"
   "PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}")
 
 # dmat_add_pvpython_test(<name> <script> [DISPLAY]): DISPLAY wraps it in xvfb-run.
@@ -45,3 +46,19 @@ set_tests_properties(Plugin.GUISmoke PROPERTIES
   ENVIRONMENT "${dmat_plugin_env}"
   SKIP_RETURN_CODE 77
   TIMEOUT 180)
+
+# The reference-frame study command (Plugin/Python/dmat_study.py, run from its
+# copy next to the plugin) and its ParaView macro.
+dmat_add_pvpython_test(Plugin.Study test_study.py)
+dmat_add_pvpython_test(Plugin.StudyBadInput test_study_bad_input.py)
+dmat_add_pvpython_test(Plugin.StudyRender test_study_render.py DISPLAY)
+get_property(dmat_study_script GLOBAL PROPERTY DMAT_STUDY_SCRIPT)
+foreach(dmat_study_test IN ITEMS Plugin.Study Plugin.StudyBadInput Plugin.StudyRender)
+  if(TEST ${dmat_study_test} AND dmat_study_script)
+    set_property(TEST ${dmat_study_test} APPEND PROPERTY ENVIRONMENT
+      "DMAT_STUDY_SCRIPT=${dmat_study_script}")
+  endif()
+endforeach()
+
+# Data/creature is exactly what Data/make_creature.py writes.
+dmat_add_pvpython_test(Data.CreatureGenerator test_creature_data.py)
