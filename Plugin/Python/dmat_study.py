@@ -143,7 +143,7 @@ def build_parser():
     p.add_argument("--no-heatmaps", action="store_true", help="no heatmaps (no display needed)")
     p.add_argument("--color-max", type=float, metavar="FRACTION",
                    help="top of the shared heatmap colour scale, a fraction of the diagonal "
-                   "(default: the largest vertex error shown)")
+                   "(default: the 99th percentile of the vertex errors shown; above it: dark red)")
     p.add_argument("--jobs", default="auto",
                    help="processes fitting reference frames in parallel: a number, or auto "
                    "(the CPU count from %d reference frames on, else 1)" % AUTO_PARALLEL_MIN)
