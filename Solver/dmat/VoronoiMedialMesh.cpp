@@ -78,64 +78,99 @@ void uniteCoincident(std::vector<int>& members, const std::vector<Circumsphere>&
   }
 }
 
-/// Clusters of tetrahedra with coinciding circumcentres. Coinciding Voronoi
-/// vertices come from cospherical samples, whose tetrahedra triangulate one
-/// Delaunay cell and so are connected across faces, possibly through flat
-/// tetrahedra of the same cell: only those pairs are compared (linear time,
-/// unlike a global proximity search).
-UnionFind coincidentClusters(const Tetrahedralization& dt,
-  const std::vector<Circumsphere>& spheres, const std::vector<Skip>& skip, double tolerance)
+/// A connected region of flat tetrahedra (sharing faces).
+struct FlatRegion
+{
+  std::vector<int> neighbours; ///< the valid (Skip::None) tetrahedra next to it, sorted
+  std::vector<int> samples;    ///< the samples of its tetrahedra, with repeats
+};
+
+/// Every connected region of flat tetrahedra, in the order of their lowest
+/// tetrahedron.
+std::vector<FlatRegion> flatRegions(const Tetrahedralization& dt, const std::vector<Skip>& skip)
 {
   const int count = static_cast<int>(dt.tetrahedra.size());
-  UnionFind clusters(count);
-  UnionFind flatRegions(count);
+  UnionFind regions(count);
   bool anyFlat = false;
-  for (int t = 0; t < count; ++t)
-  {
-    for (int u : dt.neighbors[t])
-    {
-      if (u <= t)
-      {
-        continue;
-      }
-      if (skip[t] == Skip::None && skip[u] == Skip::None &&
-        (spheres[t].center - spheres[u].center).norm() <= tolerance)
-      {
-        clusters.unite(t, u);
-      }
-      if (skip[t] == Skip::Flat && skip[u] == Skip::Flat)
-      {
-        flatRegions.unite(t, u);
-      }
-    }
-    anyFlat = anyFlat || skip[t] == Skip::Flat;
-  }
-  if (!anyFlat)
-  {
-    return clusters;
-  }
-  // The valid tetrahedra around each connected region of flat ones.
-  std::vector<std::vector<int>> around(count);
   for (int t = 0; t < count; ++t)
   {
     if (skip[t] != Skip::Flat)
     {
       continue;
     }
+    anyFlat = true;
+    for (int u : dt.neighbors[t])
+    {
+      if (u >= 0 && skip[u] == Skip::Flat)
+      {
+        regions.unite(t, u);
+      }
+    }
+  }
+  std::vector<FlatRegion> flat;
+  if (!anyFlat)
+  {
+    return flat;
+  }
+  std::vector<int> index(count, -1); // region root -> position in flat
+  for (int t = 0; t < count; ++t)
+  {
+    if (skip[t] != Skip::Flat)
+    {
+      continue;
+    }
+    const int root = regions.find(t);
+    if (index[root] < 0)
+    {
+      index[root] = static_cast<int>(flat.size());
+      flat.emplace_back();
+    }
+    FlatRegion& region = flat[index[root]];
+    region.samples.insert(region.samples.end(), dt.tetrahedra[t].begin(), dt.tetrahedra[t].end());
     for (int u : dt.neighbors[t])
     {
       if (u >= 0 && skip[u] == Skip::None)
       {
-        around[flatRegions.find(t)].push_back(u);
+        region.neighbours.push_back(u);
       }
     }
   }
-  for (std::vector<int>& members : around)
+  for (FlatRegion& region : flat)
   {
-    if (members.size() > 1)
+    std::sort(region.neighbours.begin(), region.neighbours.end());
+    region.neighbours.erase(
+      std::unique(region.neighbours.begin(), region.neighbours.end()), region.neighbours.end());
+  }
+  return flat;
+}
+
+/// Clusters of tetrahedra with coinciding circumcentres. Coinciding Voronoi
+/// vertices come from cospherical samples, whose tetrahedra triangulate one
+/// Delaunay cell and so are connected across faces, possibly through flat
+/// tetrahedra of the same cell: only those pairs are compared (linear time,
+/// unlike a global proximity search).
+UnionFind coincidentClusters(const Tetrahedralization& dt,
+  const std::vector<Circumsphere>& spheres, const std::vector<Skip>& skip,
+  const std::vector<FlatRegion>& flat, double tolerance)
+{
+  const int count = static_cast<int>(dt.tetrahedra.size());
+  UnionFind clusters(count);
+  for (int t = 0; t < count; ++t)
+  {
+    for (int u : dt.neighbors[t])
     {
-      std::sort(members.begin(), members.end());
-      members.erase(std::unique(members.begin(), members.end()), members.end());
+      if (u > t && skip[t] == Skip::None && skip[u] == Skip::None &&
+        (spheres[t].center - spheres[u].center).norm() <= tolerance)
+      {
+        clusters.unite(t, u);
+      }
+    }
+  }
+  for (const FlatRegion& region : flat)
+  {
+    if (region.neighbours.size() > 1)
+    {
+      std::vector<int> members = region.neighbours; // reordered by uniteCoincident
       uniteCoincident(members, spheres, tolerance, clusters);
     }
   }
@@ -202,51 +237,10 @@ std::vector<Edge> voronoiEdges(const Tetrahedralization& dt, const std::vector<i
 /// 2.00e-3 of the diagonal at 200 spheres). A nearly flat sliver of samples
 /// in general position passes no such test and adds nothing. Appended to
 /// `edges`.
-void addFlatRegionEdges(const Tetrahedralization& dt, const std::vector<Vec3>& samples,
-  const std::vector<Skip>& skip, const std::vector<int>& tetSphere, const MedialMesh& mesh,
-  double tolerance, std::vector<Edge>& edges, std::size_t maxSpheres = 4)
+void addFlatRegionEdges(const std::vector<FlatRegion>& flat, const std::vector<Vec3>& samples,
+  const std::vector<int>& tetSphere, const MedialMesh& mesh, double tolerance,
+  std::vector<Edge>& edges, std::size_t maxSpheres = 4)
 {
-  const int count = static_cast<int>(dt.tetrahedra.size());
-  UnionFind regions(count);
-  bool anyFlat = false;
-  for (int t = 0; t < count; ++t)
-  {
-    if (skip[t] != Skip::Flat)
-    {
-      continue;
-    }
-    anyFlat = true;
-    for (int u : dt.neighbors[t])
-    {
-      if (u >= 0 && skip[u] == Skip::Flat)
-      {
-        regions.unite(t, u);
-      }
-    }
-  }
-  if (!anyFlat)
-  {
-    return;
-  }
-  std::vector<std::vector<int>> around(count);
-  std::vector<std::vector<int>> regionSamples(count);
-  for (int t = 0; t < count; ++t)
-  {
-    if (skip[t] != Skip::Flat)
-    {
-      continue;
-    }
-    const int region = regions.find(t);
-    regionSamples[region].insert(
-      regionSamples[region].end(), dt.tetrahedra[t].begin(), dt.tetrahedra[t].end());
-    for (int u : dt.neighbors[t])
-    {
-      if (u >= 0 && tetSphere[u] >= 0)
-      {
-        around[region].push_back(tetSphere[u]);
-      }
-    }
-  }
   const auto throughAll = [&](int sphere, const std::vector<int>& region) {
     for (int i : region)
     {
@@ -257,13 +251,21 @@ void addFlatRegionEdges(const Tetrahedralization& dt, const std::vector<Vec3>& s
     }
     return true;
   };
-  for (int region = 0; region < count; ++region)
+  std::vector<std::vector<int>> around(flat.size());
+  for (std::size_t r = 0; r < flat.size(); ++r)
   {
-    std::vector<int>& spheres = around[region];
+    std::vector<int>& spheres = around[r];
+    for (int u : flat[r].neighbours)
+    {
+      if (tetSphere[u] >= 0)
+      {
+        spheres.push_back(tetSphere[u]);
+      }
+    }
     std::sort(spheres.begin(), spheres.end());
     spheres.erase(std::unique(spheres.begin(), spheres.end()), spheres.end());
     spheres.erase(std::remove_if(spheres.begin(), spheres.end(),
-                    [&](int k) { return !throughAll(k, regionSamples[region]); }),
+                    [&](int k) { return !throughAll(k, flat[r].samples); }),
       spheres.end());
   }
   UnionFind components(static_cast<int>(mesh.centers.size()));
@@ -524,8 +526,9 @@ MedialMesh innerVoronoiMedialMesh(const std::vector<Vec3>& samples, const Inside
     throw std::runtime_error("innerVoronoiMedialMesh: no tetrahedron of the " +
       std::to_string(samples.size()) + " samples has a usable circumsphere (coplanar samples?)");
   }
+  const std::vector<FlatRegion> flat = flatRegions(dt, skip);
   UnionFind clusters =
-    coincidentClusters(dt, spheres, skip, options.mergeTolerance * diagonal);
+    coincidentClusters(dt, spheres, skip, flat, options.mergeTolerance * diagonal);
   // One inside query per cluster, at its root's (lowest tetrahedron's) centre.
   std::vector<int> roots;
   std::vector<Vec3> candidates;
@@ -596,7 +599,7 @@ MedialMesh innerVoronoiMedialMesh(const std::vector<Vec3>& samples, const Inside
     }
   }
   mesh.edges = voronoiEdges(dt, tetSphere, merged);
-  addFlatRegionEdges(dt, samples, skip, tetSphere, mesh, 1e-9 * diagonal, mesh.edges);
+  addFlatRegionEdges(flat, samples, tetSphere, mesh, 1e-9 * diagonal, mesh.edges);
   mesh.triangles = voronoiTriangles(dt, tetSphere, merged);
   return mesh;
 }
