@@ -3,6 +3,7 @@
 #include <Eigen/SVD>
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -137,7 +138,11 @@ RigidMotions identityMotions(const ArapModel& model)
   return motions;
 }
 
-Mat3 nearestRotation(const Mat3& D)
+namespace
+{
+/// R = U V^T from the SVD of D, the last column of U flipped when
+/// det(U V^T) < 0 (Eq. 16-17).
+Mat3 nearestRotationBySvd(const Mat3& D)
 {
   const Eigen::JacobiSVD<Mat3> svd(D, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Mat3 u = svd.matrixU();
@@ -149,6 +154,70 @@ Mat3 nearestRotation(const Mat3& D)
     u.col(2) = -u.col(2);
   }
   return u * v.transpose();
+}
+
+/// The orthogonal polar factor of D (which is U V^T) by Newton's iteration
+/// X <- (g X + X^-T / g) / 2 with Higham's determinant scaling g, when D is
+/// well conditioned with det(D) > 0 (then U V^T is a rotation and Eq. (17)
+/// flips nothing). False when D is not, or the iteration does not settle.
+bool polarRotation(const Mat3& D, Mat3& rotation)
+{
+  const double norm = D.norm();
+  if (!(norm > 0.0) || !std::isfinite(norm))
+  {
+    return false;
+  }
+  Mat3 x = D / norm;
+  // With |X|_F = 1, det X = s1 s2 s3 <= s3 / 2: det X > 1e-3 keeps the
+  // condition number of D below 500, where a handful of steps converge.
+  bool scaled = true;
+  for (int k = 0; k < 30; ++k)
+  {
+    Mat3 cofactor; // det(X) X^-T
+    cofactor.col(0) = x.col(1).cross(x.col(2));
+    cofactor.col(1) = x.col(2).cross(x.col(0));
+    cofactor.col(2) = x.col(0).cross(x.col(1));
+    const double det = x.col(0).dot(cofactor.col(0));
+    if (!(det > (k == 0 ? 1e-3 : 0.0)))
+    {
+      return false;
+    }
+    const double g = scaled ? std::cbrt(1.0 / det) : 1.0;
+    const Mat3 next = 0.5 * (g * x + cofactor / (g * det));
+    const double change = (next - x).norm();
+    x = next;
+    if (change < 1e-9)
+    {
+      if (!scaled)
+      {
+        // Quadratic convergence: this step took the error to ~1e-16; one
+        // more symmetrises the rounding.
+        cofactor.col(0) = x.col(1).cross(x.col(2));
+        cofactor.col(1) = x.col(2).cross(x.col(0));
+        cofactor.col(2) = x.col(0).cross(x.col(1));
+        rotation = 0.5 * (x + cofactor / x.col(0).dot(cofactor.col(0)));
+        return true;
+      }
+    }
+    // Scaling speeds up the first steps; near the fixed point it would only
+    // slow the quadratic convergence down.
+    if (change < 1e-2)
+    {
+      scaled = false;
+    }
+  }
+  return false;
+}
+} // namespace
+
+Mat3 nearestRotation(const Mat3& D)
+{
+  Mat3 rotation;
+  if (polarRotation(D, rotation))
+  {
+    return rotation;
+  }
+  return nearestRotationBySvd(D);
 }
 
 void localStep(const ArapModel& model, const FrameMoments& moments,
@@ -283,9 +352,12 @@ std::vector<Vec3> CenterSolver::solve(const ArapModel& model, const FrameMoments
   return centers;
 }
 
-void CenterRadiusSolver::buildPattern(const ArapModel& model, const std::vector<char>& radiusFixed)
+void CenterRadiusSolver::buildPattern(const ArapModel& model)
 {
-  patternFixed_ = radiusFixed;
+  // Every radius is an unknown here; a fixed radius r_m becomes the row
+  // r_m = (given value) in solve(). The pattern, and so the symbolic
+  // factorisation, then never depends on which radii are fixed, which
+  // changes from step to step while radii touch their positivity bound.
   centerIndex_.assign(model.sphereCount, -1);
   radiusIndex_.assign(model.sphereCount, -1);
   int unknowns = 0;
@@ -293,10 +365,7 @@ void CenterRadiusSolver::buildPattern(const ArapModel& model, const std::vector<
   {
     centerIndex_[l] = unknowns;
     unknowns += 3;
-    if (!radiusFixed[l])
-    {
-      radiusIndex_[l] = unknowns++;
-    }
+    radiusIndex_[l] = unknowns++;
   }
   // Static part: S_ab on the centre and radius blocks, w |N(l)| on the
   // centres; the coupling entries enter the pattern with value 0.
@@ -311,6 +380,8 @@ void CenterRadiusSolver::buildPattern(const ArapModel& model, const std::vector<
       {
         triplets.emplace_back(centerIndex_[l] + d, centerIndex_[l] + d, model.arapWeight);
       }
+      // Every radius has a diagonal entry, also one no slab touches.
+      triplets.emplace_back(radiusIndex_[l], radiusIndex_[l], 0.0);
       for (int b = 0; b < p.size; ++b)
       {
         const int m = p.spheres[b];
@@ -322,23 +393,26 @@ void CenterRadiusSolver::buildPattern(const ArapModel& model, const std::vector<
         for (int d = 0; d < 3; ++d)
         {
           triplets.emplace_back(centerIndex_[l] + d, centerIndex_[m] + d, s);
-          if (radiusIndex_[m] >= 0)
-          {
-            triplets.emplace_back(centerIndex_[l] + d, radiusIndex_[m], 0.0);
-            triplets.emplace_back(radiusIndex_[m], centerIndex_[l] + d, 0.0);
-          }
+          triplets.emplace_back(centerIndex_[l] + d, radiusIndex_[m], 0.0);
+          triplets.emplace_back(radiusIndex_[m], centerIndex_[l] + d, 0.0);
         }
-        if (radiusIndex_[l] >= 0 && radiusIndex_[m] >= 0)
-        {
-          triplets.emplace_back(radiusIndex_[l], radiusIndex_[m], s);
-        }
+        triplets.emplace_back(radiusIndex_[l], radiusIndex_[m], s);
       }
     }
+  }
+  for (int l = 0; l < model.sphereCount; ++l)
+  {
+    triplets.emplace_back(radiusIndex_[l], radiusIndex_[l], 0.0); // spheres in no primitive
   }
   matrix_.resize(unknowns, unknowns);
   matrix_.setFromTriplets(triplets.begin(), triplets.end());
   matrix_.makeCompressed();
   staticValues_.assign(matrix_.valuePtr(), matrix_.valuePtr() + matrix_.nonZeros());
+  radiusUnknown_.assign(unknowns, -1);
+  for (int l = 0; l < model.sphereCount; ++l)
+  {
+    radiusUnknown_[radiusIndex_[l]] = l;
+  }
 
   couplingOffsets_.assign(model.primitives.size(), {});
   for (int j = 0; j < static_cast<int>(model.primitives.size()); ++j)
@@ -356,10 +430,6 @@ void CenterRadiusSolver::buildPattern(const ArapModel& model, const std::vector<
         }
         const int l = p.spheres[a];
         const int m = p.spheres[b];
-        if (radiusIndex_[m] < 0)
-        {
-          continue;
-        }
         for (int d = 0; d < 3; ++d)
         {
           offsets[d] = valueOffset(matrix_, centerIndex_[l] + d, radiusIndex_[m]);
@@ -376,13 +446,35 @@ bool CenterRadiusSolver::solve(const ArapModel& model, const FrameMoments& momen
   const RigidMotions& motions, const std::vector<char>& radiusFixed,
   std::vector<Vec3>& centers, std::vector<double>& radii)
 {
-  if (radiusFixed != patternFixed_ || matrix_.rows() == 0)
+  if (radiusFixed.size() != static_cast<std::size_t>(model.sphereCount))
   {
-    buildPattern(model, radiusFixed);
+    throw std::invalid_argument("CenterRadiusSolver: one fixed flag per sphere expected");
+  }
+  if (matrix_.rows() != 4 * model.sphereCount)
+  {
+    buildPattern(model);
   }
   std::copy(staticValues_.begin(), staticValues_.end(), matrix_.valuePtr());
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(matrix_.rows());
   double* values = matrix_.valuePtr();
+  // A fixed radius's row and column: 1 on the diagonal, 0 elsewhere (its
+  // coupling to the other unknowns moves to their right-hand sides below).
+  const auto isFixedRadius = [&](int unknown) {
+    const int l = radiusUnknown_[unknown];
+    return l >= 0 && radiusFixed[l];
+  };
+  for (int col = 0; col < matrix_.outerSize(); ++col)
+  {
+    const bool fixedCol = isFixedRadius(col);
+    for (int k = matrix_.outerIndexPtr()[col]; k < matrix_.outerIndexPtr()[col + 1]; ++k)
+    {
+      const int row = matrix_.innerIndexPtr()[k];
+      if (fixedCol || isFixedRadius(row))
+      {
+        values[k] = row == col ? 1.0 : 0.0;
+      }
+    }
+  }
   const double w = model.arapWeight;
   for (int j = 0; j < static_cast<int>(model.primitives.size()); ++j)
   {
@@ -406,7 +498,7 @@ bool CenterRadiusSolver::solve(const ArapModel& model, const FrameMoments& momen
           continue;
         }
         const Vec3 coupling = rotation * model.pairNormal[j][slotPair(a, b)]; // R_j T_j,ab
-        if (radiusIndex_[m] >= 0)
+        if (!radiusFixed[m])
         {
           const auto& offsets = couplingOffsets_[j][slotPair(a, b)];
           for (int d = 0; d < 3; ++d)
@@ -425,10 +517,17 @@ bool CenterRadiusSolver::solve(const ArapModel& model, const FrameMoments& momen
       {
         rhs[centerIndex_[l] + d] += bc[d];
       }
-      if (radiusIndex_[l] >= 0)
+      if (!radiusFixed[l])
       {
         rhs[radiusIndex_[l]] += br;
       }
+    }
+  }
+  for (int l = 0; l < model.sphereCount; ++l)
+  {
+    if (radiusFixed[l])
+    {
+      rhs[radiusIndex_[l]] = radii[l];
     }
   }
   ldlt_.factorize(matrix_);
@@ -453,11 +552,8 @@ bool CenterRadiusSolver::solve(const ArapModel& model, const FrameMoments& momen
         matrix_.coeffRef(centerIndex_[l] + d, centerIndex_[l] + d) += mu;
         rhs[centerIndex_[l] + d] += mu * centers[l][d];
       }
-      if (radiusIndex_[l] >= 0)
-      {
-        matrix_.coeffRef(radiusIndex_[l], radiusIndex_[l]) += mu;
-        rhs[radiusIndex_[l]] += mu * radii[l];
-      }
+      matrix_.coeffRef(radiusIndex_[l], radiusIndex_[l]) += mu;
+      rhs[radiusIndex_[l]] += mu * radii[l];
     }
     ldlt_.factorize(matrix_);
     ++regularizedCount_;
@@ -474,7 +570,7 @@ bool CenterRadiusSolver::solve(const ArapModel& model, const FrameMoments& momen
   for (int l = 0; l < model.sphereCount; ++l)
   {
     centers[l] = x.segment<3>(centerIndex_[l]);
-    if (radiusIndex_[l] >= 0)
+    if (!radiusFixed[l])
     {
       radii[l] = x[radiusIndex_[l]];
     }

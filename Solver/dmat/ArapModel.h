@@ -63,7 +63,10 @@ struct RigidMotions
 RigidMotions identityMotions(const ArapModel& model);
 
 /// The rotation nearest to D in the Frobenius sense: D = U S V^T, R = U V^T,
-/// with the last column of U flipped when det(U V^T) < 0 (Eq. 16-17).
+/// with the last column of U flipped when det(U V^T) < 0 (Eq. 16-17). For a
+/// well-conditioned D with det(D) > 0 (most primitives) U V^T is computed as
+/// the polar factor by Newton's iteration (the same matrix to ~1e-15, several
+/// times faster than the SVD); otherwise by the SVD.
 Mat3 nearestRotation(const Mat3& D);
 
 /// Local step (Sec. 2): t_j = mean of the primitive's centres (Eq. 11) and R_j
@@ -94,8 +97,9 @@ private:
 /// Global stage 2 (Eq. 24-26): centres and radii minimising E with rotations
 /// and translations fixed. Radii marked fixed (untouched by correspondences,
 /// or held at the positivity bound) are not unknowns and keep the given
-/// values. The matrix pattern and its symbolic factorisation are kept while
-/// the set of fixed radii stays the same; every solve refactors numerically.
+/// values. The matrix pattern (every radius an unknown; a fixed one gets the
+/// row r_m = its value) and its symbolic factorisation are made once per
+/// model; every solve refactors numerically.
 class CenterRadiusSolver
 {
 public:
@@ -109,10 +113,10 @@ public:
   int regularizedSolves() const { return regularizedCount_; }
 
 private:
-  void buildPattern(const ArapModel& model, const std::vector<char>& radiusFixed);
+  void buildPattern(const ArapModel& model);
 
-  std::vector<char> patternFixed_;
-  std::vector<int> centerIndex_, radiusIndex_; ///< -1: not an unknown
+  std::vector<int> centerIndex_, radiusIndex_; ///< each sphere's unknowns
+  std::vector<int> radiusUnknown_; ///< per unknown: its sphere if a radius, else -1
   Eigen::SparseMatrix<double> matrix_;
   std::vector<double> staticValues_; ///< the R-independent part of the values
   /// Value offsets of the centre-radius coupling entries, per primitive and

@@ -25,8 +25,8 @@ bool improves(double value, int index, double bestValue, int bestIndex)
   return value < bestValue || (value == bestValue && index < bestIndex);
 }
 
-double signedValue(const Footprint& f) { return f.signedDistance; }
-double absoluteValue(const Footprint& f) { return std::abs(f.signedDistance); }
+double signedValue(double signedDistance) { return signedDistance; }
+double absoluteValue(double signedDistance) { return std::abs(signedDistance); }
 
 template <class Value>
 PrimitiveHit bruteForce(const Vec3& v, const std::vector<Vec3>& centers,
@@ -36,43 +36,49 @@ PrimitiveHit bruteForce(const Vec3& v, const std::vector<Vec3>& centers,
   double bestValue = std::numeric_limits<double>::infinity();
   for (int j = 0; j < static_cast<int>(primitives.size()); ++j)
   {
-    const Footprint f = primitiveFootprint(v, primitives[j], centers, radii);
-    if (improves(value(f), j, bestValue, best.primitive))
+    const double x = value(primitiveFootprint(v, primitives[j], centers, radii).signedDistance);
+    if (improves(x, j, bestValue, best.primitive))
     {
-      bestValue = value(f);
-      best = PrimitiveHit{j, f};
+      bestValue = x;
+      best.primitive = j;
     }
+  }
+  if (best.primitive >= 0)
+  {
+    best.footprint = primitiveFootprint(v, primitives[best.primitive], centers, radii);
   }
   return best;
 }
 } // namespace
 
-EnvelopeQuery::EnvelopeQuery(std::vector<Vec3> centers, std::vector<double> radii,
+EnvelopeQuery::EnvelopeQuery(const std::vector<Vec3>& centers, const std::vector<double>& radii,
   std::vector<Primitive> primitives)
-  : centers_(std::move(centers))
-  , radii_(std::move(radii))
-  , primitives_(std::move(primitives))
+  : primitives_(std::move(primitives))
 {
   const int count = static_cast<int>(primitives_.size());
+  shapes_.reserve(count);
+  for (const Primitive& p : primitives_)
+  {
+    shapes_.push_back(primitiveShape(p, centers, radii));
+  }
   primLo_.resize(count);
   primHi_.resize(count);
   primMaxRadius_.resize(count);
   std::vector<Vec3> boxCentres(count);
   for (int j = 0; j < count; ++j)
   {
-    // The primitive's volume lies in the union of its spheres' boxes, since
-    // every interpolated sphere's box is a convex combination of theirs.
+    // Every interpolated sphere (c(t), r(t)) of the primitive has its centre
+    // in the box of the primitive's centres and r(t) <= the largest radius.
     const Primitive& p = primitives_[j];
     Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
     Vec3 hi = -lo;
     double maxRadius = 0.0;
     for (int k = 0; k < p.size; ++k)
     {
-      const Vec3& c = centers_[p.spheres[k]];
-      const double r = radii_[p.spheres[k]];
-      lo = lo.cwiseMin(c - Vec3::Constant(r));
-      hi = hi.cwiseMax(c + Vec3::Constant(r));
-      maxRadius = std::max(maxRadius, r);
+      const Vec3& c = centers.at(p.spheres[k]);
+      lo = lo.cwiseMin(c);
+      hi = hi.cwiseMax(c);
+      maxRadius = std::max(maxRadius, radii.at(p.spheres[k]));
     }
     primLo_[j] = lo;
     primHi_[j] = hi;
@@ -139,16 +145,21 @@ PrimitiveHit EnvelopeQuery::search(const Vec3& v, int hint, Value value, bool si
   {
     return best;
   }
+  // Only signed distances are compared; the winner's footprint is made at
+  // the end (primitiveSignedDistance is its signedDistance, bit for bit).
   if (hint >= 0 && hint < static_cast<int>(primitives_.size()))
   {
-    best = PrimitiveHit{hint, primitiveFootprint(v, primitives_[hint], centers_, radii_)};
-    bestValue = value(best.footprint);
+    best.primitive = hint;
+    bestValue = value(primitiveSignedDistance(v, shapes_[hint]));
   }
-  // Lower bound of the value over a box: outside it, the distance to the box;
-  // inside, 0 for |sd| and -(largest radius) for sd (sd >= -r(a) >= -max r).
+  // Lower bound of the value over the primitives of a box of centres whose
+  // radii are at most maxRadius: sd = min_t |v - c(t)| - r(t) >= (distance
+  // to the box) - maxRadius, and |sd| >= max(0, that). (It is tighter than
+  // the distance to the box grown by the radii, whose corners reach beyond
+  // every sphere.)
   const auto lowerBound = [&](const Vec3& lo, const Vec3& hi, double maxRadius) {
-    const double d = boxDistance(v, lo, hi);
-    return (signedBound && d == 0.0) ? -maxRadius : d;
+    const double d = boxDistance(v, lo, hi) - maxRadius;
+    return signedBound ? d : std::max(d, 0.0);
   };
   struct Entry
   {
@@ -177,12 +188,11 @@ PrimitiveHit EnvelopeQuery::search(const Vec3& v, int hint, Value value, bool si
         {
           continue;
         }
-        const Footprint f = primitiveFootprint(v, primitives_[j], centers_, radii_);
-        const double x = value(f);
+        const double x = value(primitiveSignedDistance(v, shapes_[j]));
         if (improves(x, j, bestValue, best.primitive))
         {
           bestValue = x;
-          best = PrimitiveHit{j, f};
+          best.primitive = j;
         }
       }
       continue;
@@ -198,6 +208,10 @@ PrimitiveHit EnvelopeQuery::search(const Vec3& v, int hint, Value value, bool si
     // Push the farther child first so the nearer one is searched first.
     stack[top++] = a;
     stack[top++] = b;
+  }
+  if (best.primitive >= 0)
+  {
+    best.footprint = primitiveFootprint(v, shapes_[best.primitive]);
   }
   return best;
 }

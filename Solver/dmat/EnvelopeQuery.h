@@ -19,8 +19,8 @@ struct PrimitiveHit
 class EnvelopeQuery
 {
 public:
-  /// Copies the spheres; `primitives` index into them.
-  EnvelopeQuery(std::vector<Vec3> centers, std::vector<double> radii,
+  /// Prepares every primitive (`primitives` index into the spheres).
+  EnvelopeQuery(const std::vector<Vec3>& centers, const std::vector<double>& radii,
     std::vector<Primitive> primitives);
 
   /// The primitive with the smallest signed distance from v: the one defining
@@ -38,7 +38,7 @@ public:
 private:
   struct Node
   {
-    Vec3 lo, hi;
+    Vec3 lo, hi; ///< the box of the centres of the primitives below
     double maxRadius = 0.0;
     int first = 0; ///< leaf: first index into order_; inner: left child
     int count = 0; ///< leaf: number of primitives; inner: 0
@@ -49,9 +49,8 @@ private:
   template <class Value>
   PrimitiveHit search(const Vec3& v, int hint, Value value, bool signedBound) const;
 
-  std::vector<Vec3> centers_;
-  std::vector<double> radii_;
   std::vector<Primitive> primitives_;
+  std::vector<PrimitiveShape> shapes_; ///< per primitive
   std::vector<Vec3> primLo_, primHi_;
   std::vector<double> primMaxRadius_;
   std::vector<int> order_;

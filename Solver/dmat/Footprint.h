@@ -54,4 +54,55 @@ bool slabTangentNormals(const Vec3& c0, double r0, const Vec3& c1, double r1, co
 /// Footprint of v on primitive `p` of a mesh given by centres and radii.
 Footprint primitiveFootprint(const Vec3& v, const Primitive& p, const std::vector<Vec3>& centers,
   const std::vector<double>& radii);
+
+/// What the footprint on a cone needs that does not depend on the point:
+/// the axis, d_c and d_r of Eq. (1)-(2), sqrt(1 - d_r^2), and which end
+/// sphere the cone reduces to when it is degenerate.
+struct ConeShape
+{
+  Vec3 c0 = Vec3::Zero(), c1 = Vec3::Zero();
+  double r0 = 0.0, r1 = 0.0;
+  Vec3 axis = Vec3::Zero(); ///< c1 - c0
+  double length = 0.0, scale = 1.0;
+  Vec3 dc = Vec3::UnitX(), perpendicular = Vec3::UnitY();
+  double dr = 0.0, sqrtTerm = 1.0;
+  Vec3 fallback0 = Vec3::UnitZ(), fallback1 = Vec3::UnitZ(); ///< end spheres' normal at their centre
+  int endSphere = -1; ///< 0 or 1: the cone is that end sphere; -1: a proper cone
+};
+
+/// The same for a slab: the centres' plane, the radius gradient g, and its
+/// three boundary cones (01, 12, 02).
+struct SlabShape
+{
+  Vec3 c0 = Vec3::Zero(), c1 = Vec3::Zero(), c2 = Vec3::Zero();
+  double r0 = 0.0, r1 = 0.0, r2 = 0.0;
+  /// Has tangent planes (non-collinear centres, |g| < 1): the interior
+  /// stationary point is tried before the boundary cones.
+  bool tangentPlanes = false;
+  Vec3 normal = Vec3::UnitZ(), gradient = Vec3::Zero(), e1 = Vec3::Zero(), e2 = Vec3::Zero();
+  double doubleArea = 0.0, sqrtTerm = 1.0;
+  ConeShape cone01, cone12, cone02;
+};
+
+/// A primitive made ready for many footprint queries (EnvelopeQuery keeps
+/// one per primitive). The footprints below equal the free functions above
+/// bit for bit: those are written through these.
+struct PrimitiveShape
+{
+  int size = 1; ///< 1 sphere, 2 cone, 3 slab
+  Vec3 center = Vec3::Zero(); ///< size 1
+  double radius = 0.0;        ///< size 1
+  ConeShape cone;             ///< size 2
+  SlabShape slab;             ///< size 3
+};
+
+ConeShape coneShape(const Vec3& c0, double r0, const Vec3& c1, double r1);
+SlabShape slabShape(const Vec3& c0, double r0, const Vec3& c1, double r1, const Vec3& c2, double r2);
+PrimitiveShape primitiveShape(const Primitive& p, const std::vector<Vec3>& centers,
+  const std::vector<double>& radii);
+
+Footprint primitiveFootprint(const Vec3& v, const PrimitiveShape& shape);
+/// primitiveFootprint(v, shape).signedDistance, the same value, without the
+/// rest of the footprint (the nearest-primitive searches compare only this).
+double primitiveSignedDistance(const Vec3& v, const PrimitiveShape& shape);
 } // namespace dmat

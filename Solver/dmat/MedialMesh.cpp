@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <set>
+#include <cstdint>
+#include <unordered_set>
 #include <sstream>
 #include <stdexcept>
 
@@ -19,7 +20,10 @@ template <std::size_t K>
 void checkSimplices(const std::vector<std::array<int, K>>& simplices, int sphereCount,
   const char* kind)
 {
-  std::set<std::array<int, K>> seen;
+  // Each simplex's sorted spheres with its index; sorted together, equal
+  // neighbours are duplicates (reported at the first index that repeats).
+  std::vector<std::pair<std::array<int, K>, std::size_t>> keys;
+  keys.reserve(simplices.size());
   for (std::size_t s = 0; s < simplices.size(); ++s)
   {
     std::array<int, K> sorted = simplices[s];
@@ -40,16 +44,32 @@ void checkSimplices(const std::vector<std::array<int, K>>& simplices, int sphere
       msg << kind << ' ' << s << " repeats a sphere";
       fail(msg.str());
     }
-    if (!seen.insert(sorted).second)
+    keys.emplace_back(sorted, s);
+  }
+  std::sort(keys.begin(), keys.end());
+  std::size_t repeated = simplices.size();
+  for (std::size_t k = 1; k < keys.size(); ++k)
+  {
+    if (keys[k].first == keys[k - 1].first)
     {
-      std::ostringstream msg;
-      msg << kind << ' ' << s << " is listed twice";
-      fail(msg.str());
+      repeated = std::min(repeated, keys[k].second); // keys[k - 1] is the earlier one
     }
+  }
+  if (repeated < simplices.size())
+  {
+    std::ostringstream msg;
+    msg << kind << ' ' << repeated << " is listed twice";
+    fail(msg.str());
   }
 }
 
 Edge sortedEdge(int a, int b) { return a < b ? Edge{a, b} : Edge{b, a}; }
+
+std::uint64_t edgeKey(const Edge& sorted)
+{
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(sorted[0])) << 32) |
+    static_cast<std::uint32_t>(sorted[1]);
+}
 } // namespace
 
 void validateMedialMesh(const MedialMesh& mesh)
@@ -85,10 +105,11 @@ void validateMedialMesh(const MedialMesh& mesh)
 std::vector<Edge> allEdges(const MedialMesh& mesh)
 {
   std::vector<Edge> edges;
-  std::set<Edge> seen;
+  std::unordered_set<std::uint64_t> seen;
+  seen.reserve(mesh.edges.size() + 3 * mesh.triangles.size());
   auto add = [&](int a, int b) {
     const Edge e = sortedEdge(a, b);
-    if (seen.insert(e).second)
+    if (seen.insert(edgeKey(e)).second)
     {
       edges.push_back(e);
     }
@@ -109,20 +130,21 @@ std::vector<Edge> allEdges(const MedialMesh& mesh)
 std::vector<Primitive> medialPrimitives(const MedialMesh& mesh)
 {
   std::vector<Primitive> primitives;
-  std::set<Edge> slabEdges;
+  std::unordered_set<std::uint64_t> slabEdges;
+  slabEdges.reserve(3 * mesh.triangles.size());
   std::vector<char> used(mesh.centers.size(), 0);
   for (const Triangle& t : mesh.triangles)
   {
     primitives.push_back(Primitive{3, {t[0], t[1], t[2]}});
-    slabEdges.insert(sortedEdge(t[0], t[1]));
-    slabEdges.insert(sortedEdge(t[1], t[2]));
-    slabEdges.insert(sortedEdge(t[0], t[2]));
+    slabEdges.insert(edgeKey(sortedEdge(t[0], t[1])));
+    slabEdges.insert(edgeKey(sortedEdge(t[1], t[2])));
+    slabEdges.insert(edgeKey(sortedEdge(t[0], t[2])));
     used[t[0]] = used[t[1]] = used[t[2]] = 1;
   }
   for (const Edge& e : mesh.edges)
   {
     used[e[0]] = used[e[1]] = 1;
-    if (slabEdges.count(sortedEdge(e[0], e[1])) == 0)
+    if (slabEdges.count(edgeKey(sortedEdge(e[0], e[1]))) == 0)
     {
       primitives.push_back(Primitive{2, {e[0], e[1], -1}});
     }

@@ -5,11 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <queue>
 #include <stdexcept>
 #include <string>
 #include <tuple>
-#include <unordered_map>
+#include <set>
 
 namespace dmat
 {
@@ -32,11 +31,10 @@ SphereQuadric& SphereQuadric::operator+=(const SphereQuadric& other)
 
 namespace
 {
-std::uint64_t triangleKey(std::array<int, 3> t)
+Triangle sortedTriangle(Triangle t)
 {
   std::sort(t.begin(), t.end());
-  return (static_cast<std::uint64_t>(t[0]) << 42) ^ (static_cast<std::uint64_t>(t[1]) << 21) ^
-    static_cast<std::uint64_t>(t[2]);
+  return t;
 }
 
 Vec3 centerOf(const Vec4& s) { return s.head<3>(); }
@@ -69,7 +67,9 @@ public:
     version.assign(n, 0);
     neighbors.assign(n, {});
     trianglesOf.assign(n, {});
-    for (const Edge& e : allEdges(mesh))
+    // The edges and the triangles' sides (link keeps each list sorted and
+    // free of repeats).
+    for (const Edge& e : mesh.edges)
     {
       link(e[0], e[1]);
     }
@@ -78,10 +78,10 @@ public:
       const int id = static_cast<int>(triangles.size());
       triangles.push_back(t);
       triangleAlive.push_back(1);
-      triangleIndex.emplace(triangleKey(t), id);
-      for (int x : t)
+      for (int k = 0; k < 3; ++k)
       {
-        trianglesOf[x].push_back(id);
+        trianglesOf[t[k]].push_back(id);
+        link(t[k], t[(k + 1) % 3]);
       }
     }
     aliveCount = n;
@@ -95,7 +95,6 @@ public:
   std::vector<std::vector<int>> trianglesOf;
   std::vector<Triangle> triangles;
   std::vector<char> triangleAlive;
-  std::unordered_map<std::uint64_t, int> triangleIndex;
   int aliveCount = 0;
 
   /// Third vertices of the live triangles on edge (u, v), sorted.
@@ -161,6 +160,20 @@ public:
     return true;
   }
 
+  /// A live triangle of u's with the same spheres as t (which has u)?
+  bool hasTriangle(int u, const Triangle& t) const
+  {
+    const Triangle key = sortedTriangle(t);
+    for (int id : trianglesOf[u])
+    {
+      if (triangleAlive[id] && sortedTriangle(triangles[id]) == key)
+      {
+        return true;
+      }
+    }
+    return false;
+  }
+
   /// Merges v into u, which becomes `target`.
   void collapse(int u, int v, const Vec4& target)
   {
@@ -171,14 +184,13 @@ public:
         continue;
       }
       Triangle& t = triangles[id];
-      triangleIndex.erase(triangleKey(t));
       if (std::find(t.begin(), t.end(), u) != t.end())
       {
         triangleAlive[id] = 0; // degenerate: it was on the edge
         continue;
       }
       std::replace(t.begin(), t.end(), v, u);
-      if (!triangleIndex.emplace(triangleKey(t), id).second)
+      if (hasTriangle(u, t))
       {
         triangleAlive[id] = 0; // a duplicate of a triangle u already has
         continue;
@@ -235,7 +247,7 @@ public:
         }
       }
     }
-    std::unordered_map<std::uint64_t, int> seen;
+    std::set<Triangle> seen;
     for (int id = 0; id < static_cast<int>(triangles.size()); ++id)
     {
       if (!triangleAlive[id])
@@ -247,7 +259,7 @@ public:
       {
         throw std::logic_error("degenerate triangle");
       }
-      if (!seen.emplace(triangleKey(t), id).second)
+      if (!seen.insert(sortedTriangle(t)).second)
       {
         throw std::logic_error("duplicate triangle");
       }
@@ -322,10 +334,79 @@ struct Candidate
   double cost;
   int u, v;
   int versionU, versionV;
-  bool operator>(const Candidate& o) const
+  bool operator<(const Candidate& o) const
   {
-    return std::tie(cost, u, v) > std::tie(o.cost, o.u, o.v);
+    return std::tie(cost, u, v) < std::tie(o.cost, o.u, o.v);
   }
+};
+
+/// Min-heap of candidates, 4-ary: half the depth of a binary heap, and a
+/// node's children share cache lines. Most entries go stale before they
+/// reach the top, so pops dominate. The order is that of (cost, u, v), which
+/// no two live entries share, so the collapse sequence does not depend on
+/// the heap's layout.
+class CandidateHeap
+{
+public:
+  bool empty() const { return items_.empty(); }
+  const Candidate& top() const { return items_.front(); }
+  void clear() { items_.clear(); }
+
+  void push(const Candidate& c)
+  {
+    std::size_t i = items_.size();
+    items_.push_back(c);
+    while (i > 0)
+    {
+      const std::size_t parent = (i - 1) / 4;
+      if (!(c < items_[parent]))
+      {
+        break;
+      }
+      items_[i] = items_[parent];
+      i = parent;
+    }
+    items_[i] = c;
+  }
+
+  void pop()
+  {
+    const Candidate last = items_.back();
+    items_.pop_back();
+    const std::size_t n = items_.size();
+    if (n == 0)
+    {
+      return;
+    }
+    std::size_t i = 0;
+    for (;;)
+    {
+      const std::size_t first = 4 * i + 1;
+      if (first >= n)
+      {
+        break;
+      }
+      std::size_t best = first;
+      const std::size_t end = std::min(first + 4, n);
+      for (std::size_t k = first + 1; k < end; ++k)
+      {
+        if (items_[k] < items_[best])
+        {
+          best = k;
+        }
+      }
+      if (!(items_[best] < last))
+      {
+        break;
+      }
+      items_[i] = items_[best];
+      i = best;
+    }
+    items_[i] = last;
+  }
+
+private:
+  std::vector<Candidate> items_;
 };
 } // namespace
 
@@ -345,8 +426,7 @@ SimplificationResult simplifyMedialMesh(const MedialMesh& initial,
   Complex complex(initial, std::move(quadrics));
   SimplificationResult result;
 
-  using Queue = std::priority_queue<Candidate, std::vector<Candidate>, std::greater<Candidate>>;
-  Queue queue;
+  CandidateHeap queue;
   const auto push = [&](int a, int b) {
     const int u = std::min(a, b), v = std::max(a, b);
     SphereQuadric q = complex.quadric[u];
@@ -357,7 +437,7 @@ SimplificationResult simplifyMedialMesh(const MedialMesh& initial,
     queue.push(Candidate{cost, u, v, complex.version[u], complex.version[v]});
   };
   const auto fill = [&]() {
-    queue = Queue();
+    queue.clear();
     for (int u = 0; u < static_cast<int>(complex.sphere.size()); ++u)
     {
       for (int v : complex.neighbors[u])

@@ -4,8 +4,10 @@
 #include "dmat/ArapModel.h"
 #include "dmat/Correspondence.h"
 
+#include <Eigen/SVD>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 using namespace dmat;
@@ -85,6 +87,51 @@ TEST(LocalStep, NearestRotationIsNeverAReflectionAndMaximisesTheTrace)
   // Rank-deficient and reflection-only inputs.
   expectRotation(nearestRotation(Vec3(1, 0, 0) * Vec3(0, 1, 0).transpose()));
   expectRotation(nearestRotation(Eigen::DiagonalMatrix<double, 3>(1.0, 1.0, -1.0).toDenseMatrix()));
+}
+
+TEST(LocalStep, NearestRotationEqualsTheSvdFormulaAcrossConditioning)
+{
+  // nearestRotation takes a Newton polar iteration for well-conditioned D
+  // with det > 0 and the SVD otherwise; both must give Eq. (16)-(17)'s R.
+  const auto bySvd = [](const Mat3& d) {
+    const Eigen::JacobiSVD<Mat3> svd(d, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Mat3 u = svd.matrixU();
+    if ((u * svd.matrixV().transpose()).determinant() < 0.0)
+    {
+      u.col(2) = -u.col(2);
+    }
+    return Mat3(u * svd.matrixV().transpose());
+  };
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> exponent(-6.0, 0.0);
+  int checked = 0;
+  for (int trial = 0; trial < 3000; ++trial)
+  {
+    // D = Q1 diag(s) Q2 with singular values from 1 down to 1e-6 (condition
+    // numbers on both sides of the Newton path's limit), either sign of det,
+    // and an overall scale from 1e-8 to 1e8.
+    const Vec3 s(1.0, std::pow(10.0, exponent(rng)), std::pow(10.0, exponent(rng)));
+    const double scale = std::pow(10.0, 16.0 * (trial % 17) / 16.0 - 8.0);
+    Mat3 d = scale * randomRotation(rng) * s.asDiagonal() * randomRotation(rng);
+    if (trial % 3 == 0)
+    {
+      d.col(trial % 3) = -d.col(trial % 3);
+    }
+    const Mat3 r = nearestRotation(d);
+    expectRotation(r);
+    // With det(D) < 0, R depends on the singular vector of the smallest
+    // singular value, which is well determined only with a gap to the next.
+    if (d.determinant() > 0.0 || std::abs(s[1] - s[2]) > 1e-3)
+    {
+      EXPECT_LT((r - bySvd(d)).norm(), 1e-9) << "trial " << trial;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 2000);
+  // Exactly a rotation times a positive diagonal: the rotation, to rounding.
+  const Mat3 q = randomRotation(rng);
+  EXPECT_LT((nearestRotation(q * Vec3(3.0, 2.0, 1.0).asDiagonal()) - q).norm(), 1e-14);
+  EXPECT_LT((nearestRotation(q) - q).norm(), 1e-15);
 }
 
 TEST(LocalStep, MomentsEqualEquationFifteenEvaluatedDirectly)
