@@ -1035,4 +1035,49 @@ TEST(Footprint, ExtremeScalesStayFiniteAndMatchBruteForce)
     }
   }
 }
+
+// The envelope queries compare primitiveSignedDistance on prepared shapes and
+// build the footprint of the winner only; that is exact only if both are the
+// footprint functions' values bit for bit, on every branch.
+TEST(PrimitiveShape, SignedDistanceAndFootprintEqualTheFreeFunctionsBitForBit)
+{
+  Rng rng(77);
+  int inner = 0, outer = 0;
+  for (int i = 0; i < 4000; ++i)
+  {
+    const Spheres s = i % 2 == 0 ? randomCone(rng, i / 2) : randomSlab(rng, i / 2);
+    std::vector<Vec3> centers(s.c.begin(), s.c.begin() + s.count);
+    std::vector<double> radii(s.r.begin(), s.r.begin() + s.count);
+    dmat::Primitive p{s.count, {0, 1, s.count == 3 ? 2 : -1}};
+    const dmat::PrimitiveShape shape = dmat::primitiveShape(p, centers, radii);
+    for (int kind = 0; kind < 5; ++kind)
+    {
+      const Vec3 v = kind == 3 ? s.c[i % s.count] : randomQuery(rng, s, kind);
+      const Footprint expected = evaluate(v, s);
+      const Footprint f = dmat::primitiveFootprint(v, shape);
+      const double d = dmat::primitiveSignedDistance(v, shape);
+      ASSERT_EQ(d, f.signedDistance) << describe(v, s);
+      ASSERT_EQ(f.signedDistance, expected.signedDistance) << describe(v, s);
+      ASSERT_EQ(f.barycentric, expected.barycentric) << describe(v, s);
+      ASSERT_EQ(f.center, expected.center) << describe(v, s);
+      ASSERT_EQ(f.radius, expected.radius) << describe(v, s);
+      ASSERT_EQ(f.normal, expected.normal) << describe(v, s);
+      ASSERT_EQ(f.inner, expected.inner) << describe(v, s);
+      ++(f.inner ? inner : outer);
+    }
+  }
+  // Both the closed forms and the clamped branches were exercised.
+  EXPECT_GT(inner, 2000);
+  EXPECT_GT(outer, 2000);
+  // A single sphere.
+  const std::vector<Vec3> c{Vec3(1.0, 2.0, 3.0)};
+  const std::vector<double> r{0.5};
+  const dmat::PrimitiveShape sphere = dmat::primitiveShape(dmat::Primitive{1, {0, -1, -1}}, c, r);
+  for (const Vec3& v : {Vec3(1.0, 2.0, 3.0), Vec3(2.0, 2.0, 3.0), Vec3(-4.0, 0.5, 9.0)})
+  {
+    const Footprint expected = dmat::sphereFootprint(v, c[0], r[0]);
+    EXPECT_EQ(dmat::primitiveSignedDistance(v, sphere), expected.signedDistance);
+    EXPECT_EQ(dmat::primitiveFootprint(v, sphere).normal, expected.normal);
+  }
+}
 } // namespace

@@ -199,4 +199,40 @@ TEST(GlobalStep, StageTwoWithHeldRadiiMinimisesOverTheRest)
   ASSERT_TRUE(solver.solve(s.model, s.moments, s.motions, fixed, c2, r2));
   EXPECT_EQ(solver.symbolicFactorizations(), symbolic);
   EXPECT_EQ(c2, c);
+
+  // So does a different mask (the fit's mask changes while radii reach their
+  // bound): the result is still the minimiser over the new free unknowns,
+  // the same as a fresh solver's.
+  std::vector<char> fixed3(s.model.sphereCount, 0), free3(s.model.sphereCount, 1);
+  std::vector<double> r3 = s.radii;
+  for (int l = 0; l < s.model.sphereCount; ++l)
+  {
+    if (!s.model.radiusTouched[l] || l % 3 == 1)
+    {
+      fixed3[l] = 1;
+      free3[l] = 0;
+      r3[l] = 0.8 * s.radii[l];
+    }
+  }
+  const std::vector<double> held3 = r3;
+  std::vector<Vec3> c3 = s.centers;
+  ASSERT_TRUE(solver.solve(s.model, s.moments, s.motions, fixed3, c3, r3));
+  EXPECT_EQ(solver.symbolicFactorizations(), symbolic);
+  for (int l = 0; l < s.model.sphereCount; ++l)
+  {
+    if (fixed3[l])
+    {
+      EXPECT_EQ(r3[l], held3[l]);
+    }
+  }
+  EXPECT_LT(largestRelativeGradient(s, c3, r3, &free3), 1e-9 * std::max(1.0, gradientBefore(s, true)));
+  CenterRadiusSolver fresh;
+  std::vector<Vec3> c4 = s.centers;
+  std::vector<double> r4 = held3;
+  ASSERT_TRUE(fresh.solve(s.model, s.moments, s.motions, fixed3, c4, r4));
+  for (int l = 0; l < s.model.sphereCount; ++l)
+  {
+    EXPECT_LT((c4[l] - c3[l]).norm(), 1e-12 * (1.0 + c3[l].norm()));
+    EXPECT_NEAR(r4[l], r3[l], 1e-12 * (1.0 + std::abs(r3[l])));
+  }
 }
