@@ -183,38 +183,30 @@ double coneEvaluate(const Vec3& v, const ConeShape& k, Footprint* f, int ia = 0,
 }
 
 /// The best (smallest signed distance, ties to the earlier) of a slab's
-/// boundary cones 01, 12, 02; never an inner footprint of the slab.
-double boundaryConesEvaluate(const Vec3& v, const SlabShape& slab, Footprint* f)
+/// boundary cones 01, 12, 02 among those `candidates` marks (bits 0, 1, 2);
+/// never an inner footprint of the slab.
+double boundaryConesEvaluate(const Vec3& v, const SlabShape& slab, Footprint* f,
+  unsigned candidates = 7u)
 {
-  const double d01 = coneEvaluate(v, slab.cone01, nullptr);
-  const double d12 = coneEvaluate(v, slab.cone12, nullptr);
-  const double d02 = coneEvaluate(v, slab.cone02, nullptr);
-  int best = 0;
-  double value = d01;
-  if (d12 < value)
+  const ConeShape* cones[3] = {&slab.cone01, &slab.cone12, &slab.cone02};
+  int best = -1;
+  double value = 0.0;
+  for (int k = 0; k < 3; ++k)
   {
-    best = 1;
-    value = d12;
-  }
-  if (d02 < value)
-  {
-    best = 2;
-    value = d02;
+    if (candidates & (1u << k))
+    {
+      const double d = coneEvaluate(v, *cones[k], nullptr);
+      if (best < 0 || d < value)
+      {
+        best = k;
+        value = d;
+      }
+    }
   }
   if (f)
   {
-    if (best == 0)
-    {
-      coneEvaluate(v, slab.cone01, f, 0, 1);
-    }
-    else if (best == 1)
-    {
-      coneEvaluate(v, slab.cone12, f, 1, 2);
-    }
-    else
-    {
-      coneEvaluate(v, slab.cone02, f, 0, 2);
-    }
+    static constexpr int slots[3][2] = {{0, 1}, {1, 2}, {0, 2}};
+    coneEvaluate(v, *cones[best], f, slots[best][0], slots[best][1]);
     f->inner = false;
   }
   return value;
@@ -239,7 +231,13 @@ double slabEvaluate(const Vec3& v, const SlabShape& slab, Footprint* f)
   const double b0 = 1.0 - b1 - b2;
   if (!(b0 > 0.0 && b1 > 0.0 && b2 > 0.0))
   {
-    return boundaryConesEvaluate(v, slab, f);
+    // ||v - c(a)|| - r(a) is convex over the plane and x minimises it there;
+    // outside the triangle, its minimum over the triangle is on a side whose
+    // line separates x from the triangle: the side opposite a vertex whose
+    // coordinate is <= 0 (a step from anywhere else towards x would stay in
+    // the triangle and descend). Only those cones can hold it.
+    const unsigned candidates = (b2 > 0.0 ? 0u : 1u) | (b0 > 0.0 ? 0u : 2u) | (b1 > 0.0 ? 0u : 4u);
+    return boundaryConesEvaluate(v, slab, f, candidates == 0u ? 7u : candidates);
   }
   const Vec3 center = b0 * slab.c0 + b1 * slab.c1 + b2 * slab.c2;
   const double radius = b0 * slab.r0 + b1 * slab.r1 + b2 * slab.r2;
