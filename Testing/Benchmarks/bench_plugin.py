@@ -26,6 +26,16 @@ frames_dir = sys.argv[1] if len(sys.argv) > 1 else os.path.join(root, "..", "sha
 medial = sys.argv[2] if len(sys.argv) > 2 else os.path.join(root, "..", "shared", "data", "medial",
                                                              "horse-gallop_0001_qmat_n200.ma")
 repeats = int(sys.argv[3]) if len(sys.argv) > 3 else 3
+if not os.path.isdir(frames_dir) or not os.path.isfile(medial):
+    sys.exit("bench_plugin: %s or %s is missing (the third-party data in ../shared/data)"
+             % (frames_dir, medial))
+if not hasattr(sys.modules[__name__], "DeformableMedialMesh"):
+    # Not found through PV_PLUGIN_PATH: the build tree's plugin.
+    plugin = os.path.join(root, "build", "lib", "paraview-plugins", "DeformableMedialAxis",
+                          "DeformableMedialAxis.so")
+    if not os.path.isfile(plugin):
+        sys.exit("bench_plugin: the plugin is not loaded and %s is missing: build first" % plugin)
+    LoadPlugin(plugin, ns=globals())
 names = [n for n in os.listdir(frames_dir) if n.endswith(".obj")]
 frames = [os.path.join(frames_dir, n) for n in
           sorted(names, key=lambda n: (int("".join(re.findall(r"\d", n)) or -1), n))]
