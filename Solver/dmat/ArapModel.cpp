@@ -380,8 +380,6 @@ void CenterRadiusSolver::buildPattern(const ArapModel& model)
       {
         triplets.emplace_back(centerIndex_[l] + d, centerIndex_[l] + d, model.arapWeight);
       }
-      // Every radius has a diagonal entry, also one no slab touches.
-      triplets.emplace_back(radiusIndex_[l], radiusIndex_[l], 0.0);
       for (int b = 0; b < p.size; ++b)
       {
         const int m = p.spheres[b];
@@ -402,7 +400,9 @@ void CenterRadiusSolver::buildPattern(const ArapModel& model)
   }
   for (int l = 0; l < model.sphereCount; ++l)
   {
-    triplets.emplace_back(radiusIndex_[l], radiusIndex_[l], 0.0); // spheres in no primitive
+    // Every radius has a diagonal entry (its row when fixed), also one that
+    // no correspondence touches.
+    triplets.emplace_back(radiusIndex_[l], radiusIndex_[l], 0.0);
   }
   matrix_.resize(unknowns, unknowns);
   matrix_.setFromTriplets(triplets.begin(), triplets.end());
@@ -539,12 +539,18 @@ bool CenterRadiusSolver::solve(const ArapModel& model, const FrameMoments& momen
     // the radii leaves E unchanged). A pull of every unknown to its current
     // value, a billionth of the mean diagonal, picks the solution nearest the
     // current state and changes nothing measurable elsewhere.
+    // (The mean over the free unknowns: a fixed radius's row is the identity.)
     double diagonal = 0.0;
+    int freeUnknowns = 0;
     for (int k = 0; k < matrix_.rows(); ++k)
     {
-      diagonal += std::abs(matrix_.coeff(k, k));
+      if (!isFixedRadius(k))
+      {
+        diagonal += std::abs(matrix_.coeff(k, k));
+        ++freeUnknowns;
+      }
     }
-    const double mu = 1e-9 * std::max(diagonal / std::max<Eigen::Index>(matrix_.rows(), 1), 1e-300);
+    const double mu = 1e-9 * std::max(diagonal / std::max(freeUnknowns, 1), 1e-300);
     for (int l = 0; l < model.sphereCount; ++l)
     {
       for (int d = 0; d < 3; ++d)

@@ -56,11 +56,6 @@ EnvelopeQuery::EnvelopeQuery(const std::vector<Vec3>& centers, const std::vector
   : primitives_(std::move(primitives))
 {
   const int count = static_cast<int>(primitives_.size());
-  shapes_.reserve(count);
-  for (const Primitive& p : primitives_)
-  {
-    shapes_.push_back(primitiveShape(p, centers, radii));
-  }
   primLo_.resize(count);
   primHi_.resize(count);
   primMaxRadius_.resize(count);
@@ -82,6 +77,7 @@ EnvelopeQuery::EnvelopeQuery(const std::vector<Vec3>& centers, const std::vector
     }
     primLo_[j] = lo;
     primHi_[j] = hi;
+    shapes_.push_back(primitiveShape(p, centers, radii)); // indices checked just above
     primMaxRadius_[j] = maxRadius;
     boxCentres[j] = 0.5 * (lo + hi);
   }
