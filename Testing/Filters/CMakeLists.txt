@@ -1,8 +1,9 @@
 # pvpython tests of the plugin. Each script loads the plugin through
 # PV_PLUGIN_PATH (no LoadPlugin call) and exits 77 (skipped) when it needs
-# ../shared/data and that is absent. Render and GUI tests run under xvfb-run.
+# ../shared/data and that is absent. Render and GUI tests run on a private Xvfb
+# server (run_with_xvfb.py: like xvfb-run -a, without its display-number race).
 find_program(DMAT_PVPYTHON pvpython REQUIRED)
-find_program(DMAT_XVFB_RUN xvfb-run)
+find_program(DMAT_XVFB Xvfb)
 
 set(dmat_plugin_env
   "PV_PLUGIN_PATH=${PROJECT_BINARY_DIR}/lib/paraview-plugins"
@@ -12,22 +13,27 @@ set(dmat_plugin_env
   "DMAT_PVPYTHON=${DMAT_PVPYTHON}"
   "PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}")
 
-# dmat_add_pvpython_test(<name> <script> [DISPLAY]): DISPLAY wraps it in xvfb-run.
+# dmat_add_pvpython_test(<name> <script> [DISPLAY]): DISPLAY runs it on Xvfb.
 function(dmat_add_pvpython_test name script)
   cmake_parse_arguments(arg "DISPLAY" "" "" ${ARGN})
   set(command ${DMAT_PVPYTHON} --force-offscreen-rendering ${CMAKE_CURRENT_SOURCE_DIR}/${script})
   if(arg_DISPLAY)
-    if(NOT DMAT_XVFB_RUN)
-      message(STATUS "xvfb-run not found: ${name} is not registered")
+    if(NOT DMAT_XVFB)
+      message(STATUS "Xvfb not found: ${name} is not registered")
       return()
     endif()
-    set(command ${DMAT_XVFB_RUN} -a -s "-screen 0 1280x1024x24" ${command})
+    set(command ${DMAT_PVPYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_with_xvfb.py
+      -s "-screen 0 1280x1024x24" ${command})
   endif()
   add_test(NAME ${name} COMMAND ${command})
   set_tests_properties(${name} PROPERTIES
     ENVIRONMENT "${dmat_plugin_env}"
     SKIP_RETURN_CODE 77
     TIMEOUT 600)
+  if(arg_DISPLAY)
+    # One X server at a time under ctest -j (they are also the heaviest).
+    set_tests_properties(${name} PROPERTIES RESOURCE_LOCK dmat_xvfb)
+  endif()
 endfunction()
 
 dmat_add_pvpython_test(Plugin.Envelope test_envelope.py)
@@ -37,15 +43,16 @@ dmat_add_pvpython_test(Plugin.Render test_render.py DISPLAY)
 
 # The paraview GUI starts under xvfb with the plugin, runs a check script and
 # exits by itself (the script kills it after 90 s at most); skipped (77) when
-# paraview or xvfb-run is missing.
+# paraview or Xvfb is missing.
 find_program(DMAT_PARAVIEW paraview)
 add_test(NAME Plugin.GUISmoke
   COMMAND ${DMAT_PVPYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_gui_smoke.py
-          "${DMAT_PARAVIEW}" "${DMAT_XVFB_RUN}")
+          "${DMAT_PARAVIEW}" "${DMAT_XVFB}")
 set_tests_properties(Plugin.GUISmoke PROPERTIES
   ENVIRONMENT "${dmat_plugin_env}"
   SKIP_RETURN_CODE 77
-  TIMEOUT 180)
+  TIMEOUT 180
+  RESOURCE_LOCK dmat_xvfb)
 
 # The reference-frame study command (Plugin/Python/dmat_study.py, run from its
 # copy next to the plugin) and its ParaView macro.

@@ -3,8 +3,9 @@
 One file, two roles:
 
 * outer (run by ctest with pvpython): starts
-    xvfb-run -a -s "-screen 0 1280x1024x24" paraview --dr --script=<this file>
+    run_with_xvfb.py -s "-screen 0 1280x1024x24" paraview --dr --script=<this file>
         --test-script=<empty.xml> --exit
+  (run_with_xvfb.py: xvfb-run without its display-number race)
   in its own process group, kills the group if it has not exited within
   TIMEOUT seconds, and asserts that the marker file written by the inner run
   says OK. (ParaView 5.11 runs --script at startup, in its Python shell; an
@@ -17,8 +18,8 @@ One file, two roles:
   Data/bending-tube shown in the GUI's render view, and writes the marker:
   "OK" then one line per check, or "FAIL" and the reasons.
 
-Usage (outer): pvpython test_gui_smoke.py <paraview> <xvfb-run>
-Exits 77 (skipped) when paraview or xvfb-run is missing.
+Usage (outer): pvpython test_gui_smoke.py <paraview> <Xvfb>
+Exits 77 (skipped) when paraview or Xvfb is missing.
 """
 import os
 import sys
@@ -99,24 +100,28 @@ def inner(marker):
         f.write("\n".join(lines) + "\n")
 
 
-def outer(paraview, xvfb_run):
+def outer(paraview, xvfb):
     import shutil
     import signal
     import subprocess
     import tempfile
     import time
 
-    for program in (paraview, xvfb_run):
+    for program in (paraview, xvfb):
         if not program or not os.path.isfile(program) or not os.access(program, os.X_OK):
-            print("SKIP: %r is not an executable (paraview GUI and xvfb-run are needed)" % program)
+            print("SKIP: %r is not an executable (the paraview GUI and Xvfb are needed)" % program)
             sys.exit(77)
+    # The launcher is plain Python: pvpython (ctest names it) or python3 runs it.
+    interpreter = os.environ.get("DMAT_PVPYTHON") or shutil.which("python3")
+    launcher = [interpreter, os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                          "run_with_xvfb.py")]
     folder = tempfile.mkdtemp(prefix="dmat_gui_smoke_")
     try:
         marker = os.path.join(folder, "marker.txt")
         empty_test = os.path.join(folder, "empty.xml")
         with open(empty_test, "w") as f:
             f.write('<?xml version="1.0" ?>\n<pqevents>\n</pqevents>\n')
-        command = [xvfb_run, "-a", "-s", "-screen 0 1280x1024x24", paraview, "--dr",
+        command = launcher + ["-s", "-screen 0 1280x1024x24", paraview, "--dr",
                    "--script=" + os.path.abspath(__file__), "--test-script=" + empty_test,
                    "--test-directory=" + folder, "--exit"]
         env = dict(os.environ)
@@ -124,7 +129,7 @@ def outer(paraview, xvfb_run):
         env.setdefault("XDG_RUNTIME_DIR", folder)
         print("running: %s" % " ".join(command), flush=True)
         start = time.time()
-        # Its own process group: on a timeout, xvfb-run, Xvfb and paraview all go.
+        # Its own process group: on a timeout, the launcher, Xvfb and paraview all go.
         child = subprocess.Popen(command, env=env, stdout=subprocess.PIPE,
                                  stderr=subprocess.STDOUT, text=True, start_new_session=True)
         try:
