@@ -51,10 +51,6 @@ double sphereScale(std::initializer_list<double> values)
   return scale > 0.0 ? scale : 1.0;
 }
 
-} // namespace
-
-namespace
-{
 /// The centres' plane of a slab and the in-plane gradient of its radius;
 /// false for collinear or coincident centres.
 bool slabPlane(const Vec3& c0, double r0, const Vec3& c1, double r1, const Vec3& c2, double r2,
