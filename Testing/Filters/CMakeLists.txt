@@ -22,7 +22,7 @@ function(dmat_add_pvpython_test name script)
       message(STATUS "Xvfb not found: ${name} is not registered")
       return()
     endif()
-    set(command ${DMAT_PVPYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_with_xvfb.py
+    set(command ${DMAT_PVPYTHON} ${PROJECT_SOURCE_DIR}/Testing/run_with_xvfb.py
       -s "-screen 0 1280x1024x24" ${command})
   endif()
   add_test(NAME ${name} COMMAND ${command})

@@ -113,8 +113,8 @@ def outer(paraview, xvfb):
             sys.exit(77)
     # The launcher is plain Python: pvpython (ctest names it) or python3 runs it.
     interpreter = os.environ.get("DMAT_PVPYTHON") or shutil.which("python3")
-    launcher = [interpreter, os.path.join(os.path.dirname(os.path.abspath(__file__)),
-                                          "run_with_xvfb.py")]
+    launcher = [interpreter, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                                          "run_with_xvfb.py")]  # Testing/run_with_xvfb.py
     folder = tempfile.mkdtemp(prefix="dmat_gui_smoke_")
     try:
         marker = os.path.join(folder, "marker.txt")

@@ -80,6 +80,9 @@ sys.path.insert(0, HERE)
 
 import screen_capture  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(HERE))
+import run_with_xvfb  # noqa: E402  (Testing/run_with_xvfb.py)
+
 SKIP = 77
 SCREEN = (1280, 1024)  # the Xvfb screen; the window is WINDOW, at (0, 0)
 WINDOW = (1280, 860)
@@ -132,49 +135,20 @@ START = time.time()
 
 def kill_group(process, name, grace=5.0):
     """SIGTERM, then SIGKILL, to process's own process group (it was started in a new session)."""
-    if process is None or process.poll() is not None:
-        return
-    for sig, wait in ((signal.SIGTERM, grace), (signal.SIGKILL, 5.0)):
-        try:
-            os.killpg(process.pid, sig)
-        except ProcessLookupError:
-            return
-        try:
-            process.wait(timeout=wait)
-            return
-        except subprocess.TimeoutExpired:
-            continue
-    log("warning: %s (pid %d) did not die" % (name, process.pid))
+    if not run_with_xvfb.stop(process, grace):
+        log("warning: %s (pid %d) did not die" % (name, process.pid))
 
 
 def start_xvfb(folder):
     """Xvfb on a display it picks itself; returns (process, ':N')."""
-    read_end, write_end = os.pipe()
-    command = ["Xvfb", "-displayfd", str(write_end), "-screen", "0",
-               "%dx%dx24" % SCREEN, "-nolisten", "tcp", "-noreset"]
+    server_args = ["-screen", "0", "%dx%dx24" % SCREEN]
     with open(os.path.join(folder, "xvfb.log"), "w") as xlog:
-        process = subprocess.Popen(command, pass_fds=(write_end,), stdout=xlog,
-                                   stderr=subprocess.STDOUT, start_new_session=True)
-    os.close(write_end)
-    number = b""
-    deadline = time.time() + 20
-    os.set_blocking(read_end, False)
-    while time.time() < deadline and not number.endswith(b"\n"):
-        try:
-            chunk = os.read(read_end, 16)
-            if chunk == b"":
-                break
-            number += chunk
-        except BlockingIOError:
-            if process.poll() is not None:
-                break
-            time.sleep(0.05)
-    os.close(read_end)
-    if not number.strip().isdigit():
+        process, display = run_with_xvfb.start_xvfb(server_args, xlog)
+    if display is None:
         kill_group(process, "Xvfb")
         with open(os.path.join(folder, "xvfb.log")) as f:
-            raise Failure("Xvfb did not start (%s):\n%s" % (" ".join(command), f.read()[-2000:]))
-    return process, ":" + number.strip().decode()
+            raise Failure("Xvfb did not start (%s):\n%s" % (" ".join(server_args), f.read()[-2000:]))
+    return process, display
 
 
 def write_settings(config_dir, layout_line=None):

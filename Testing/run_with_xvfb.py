@@ -10,7 +10,8 @@ reports it), where xvfb-run -a guesses a free number from lock files and can
 lose a race with another server starting or stopping at the same moment (seen
 in CI as "bad X server connection. DISPLAY=:99"). Exits with the command's
 status, 1 when Xvfb does not start; Xvfb is stopped in every case.
-Standard library only (any python3 >= 3.7, or pvpython).
+Standard library only (any python3 >= 3.7, or pvpython). Also a module:
+Testing/Screenshots/make_readme_screenshots.py uses start_xvfb and stop.
 """
 import os
 import shlex
@@ -48,24 +49,27 @@ def parse(argv):
     return server_args, argv[i:]
 
 
-def stop(process):
-    """SIGTERM, then SIGKILL, to the process's own group."""
+def stop(process, grace=5.0):
+    """SIGTERM, then SIGKILL, to the process's own group (it was started in a
+    new session); False if it is still alive after both."""
     if process is None or process.poll() is not None:
-        return
-    for sig, wait in ((signal.SIGTERM, 5.0), (signal.SIGKILL, 5.0)):
+        return True
+    for sig, wait in ((signal.SIGTERM, grace), (signal.SIGKILL, 5.0)):
         try:
             os.killpg(process.pid, sig)
         except ProcessLookupError:
-            return
+            return True
         try:
             process.wait(timeout=wait)
-            return
+            return True
         except subprocess.TimeoutExpired:
             continue
+    return False
 
 
 def start_xvfb(server_args, log):
-    """Xvfb on a display it picks itself; returns (process, ':N') or (process, None)."""
+    """Xvfb on a display it picks itself, its output to the file `log`;
+    returns (process, ':N'), or (process or None, None) when it did not start."""
     read_end, write_end = os.pipe()
     command = ["Xvfb", "-displayfd", str(write_end), "-nolisten", "tcp", "-noreset"] + server_args
     try:
