@@ -64,13 +64,13 @@ void checkSimplices(const std::vector<std::array<int, K>>& simplices, int sphere
 }
 
 Edge sortedEdge(int a, int b) { return a < b ? Edge{a, b} : Edge{b, a}; }
-
-std::uint64_t edgeKey(const Edge& sorted)
-{
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(sorted[0])) << 32) |
-    static_cast<std::uint32_t>(sorted[1]);
-}
 } // namespace
+
+std::uint64_t edgeKey(int a, int b)
+{
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(std::min(a, b))) << 32) |
+    static_cast<std::uint32_t>(std::max(a, b));
+}
 
 void validateMedialMesh(const MedialMesh& mesh)
 {
@@ -108,10 +108,9 @@ std::vector<Edge> allEdges(const MedialMesh& mesh)
   std::unordered_set<std::uint64_t> seen;
   seen.reserve(mesh.edges.size() + 3 * mesh.triangles.size());
   auto add = [&](int a, int b) {
-    const Edge e = sortedEdge(a, b);
-    if (seen.insert(edgeKey(e)).second)
+    if (seen.insert(edgeKey(a, b)).second)
     {
-      edges.push_back(e);
+      edges.push_back(sortedEdge(a, b));
     }
   };
   for (const Edge& e : mesh.edges)
@@ -136,15 +135,15 @@ std::vector<Primitive> medialPrimitives(const MedialMesh& mesh)
   for (const Triangle& t : mesh.triangles)
   {
     primitives.push_back(Primitive{3, {t[0], t[1], t[2]}});
-    slabEdges.insert(edgeKey(sortedEdge(t[0], t[1])));
-    slabEdges.insert(edgeKey(sortedEdge(t[1], t[2])));
-    slabEdges.insert(edgeKey(sortedEdge(t[0], t[2])));
+    slabEdges.insert(edgeKey(t[0], t[1]));
+    slabEdges.insert(edgeKey(t[1], t[2]));
+    slabEdges.insert(edgeKey(t[0], t[2]));
     used[t[0]] = used[t[1]] = used[t[2]] = 1;
   }
   for (const Edge& e : mesh.edges)
   {
     used[e[0]] = used[e[1]] = 1;
-    if (slabEdges.count(edgeKey(sortedEdge(e[0], e[1]))) == 0)
+    if (slabEdges.count(edgeKey(e[0], e[1])) == 0)
     {
       primitives.push_back(Primitive{2, {e[0], e[1], -1}});
     }

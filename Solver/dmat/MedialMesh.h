@@ -2,6 +2,7 @@
 // The medial mesh: spheres joined by edges and triangles (METHOD.md, "Objects").
 #include "dmat/Types.h"
 
+#include <cstdint>
 #include <vector>
 
 namespace dmat
@@ -44,4 +45,7 @@ std::vector<Primitive> medialPrimitives(const MedialMesh& mesh);
 /// The edges of the mesh together with every triangle edge missing from its
 /// edge list, each once as (min, max), in first-seen order (edges first).
 std::vector<Edge> allEdges(const MedialMesh& mesh);
+
+/// A hash key of the edge between spheres a and b (either order; indices >= 0).
+std::uint64_t edgeKey(int a, int b);
 } // namespace dmat

@@ -188,12 +188,6 @@ struct TriangleHash
   }
 };
 
-std::uint64_t edgeKey(int a, int b)
-{
-  return (static_cast<std::uint64_t>(std::min(a, b)) << 32) |
-    static_cast<std::uint32_t>(std::max(a, b));
-}
-
 /// Voronoi edges: the dual of each interior Delaunay triangle, between the
 /// spheres of its two tetrahedra. Two tetrahedra share at most one face, so
 /// only an edge at a merged sphere (`merged`: more than one tetrahedron) can
