@@ -30,6 +30,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <iterator>
 #include <filesystem>
 #include <functional>
 #include <stdexcept>
@@ -128,7 +130,9 @@ double sequencePercentile99(const dmat::SequenceResult& result)
   std::vector<double> errors;
   for (const dmat::FrameResult& frame : result.frames)
   {
-    errors.insert(errors.end(), frame.vertexErrors.begin(), frame.vertexErrors.end());
+    // Unreferenced vertices have NaN errors (not surface, not fitted).
+    std::copy_if(frame.vertexErrors.begin(), frame.vertexErrors.end(), std::back_inserter(errors),
+      [](double e) { return std::isfinite(e); });
   }
   if (errors.empty() || !(result.referenceDiagonal > 0.0))
   {
@@ -380,14 +384,13 @@ dmat::MedialMesh referenceMedialMesh(vtkPolyData* referenceInput, const std::str
     inUse = std::filesystem::path(fileName).filename().string() + " (" + sphereCount(mesh) + ")";
     return mesh;
   }
-  // (Fewer than 2 spheres: the transform says so.)
-  if (numberOfSpheres > 5000)
-  {
-    throw std::invalid_argument("NumberOfSpheres " + std::to_string(numberOfSpheres) +
-      " is too many: at most 5000");
-  }
   dmat::MedialAxisParameters mat;
   mat.targetSpheres = numberOfSpheres;
+  const std::string spheres = dmat::targetSpheresError(numberOfSpheres);
+  if (!spheres.empty())
+  {
+    throw std::invalid_argument("NumberOfSpheres: the medial axis transform needs " + spheres);
+  }
   dmat::MedialMesh mesh = dmat::medialAxisTransform(referenceSurface, mat, cancelled).mesh;
   inUse = "computed on time step " + std::to_string(referenceFrame) +
     " by the medial axis transform (" + sphereCount(mesh) + ")";
@@ -544,6 +547,13 @@ vtkDeformableMedialMesh::PassOutcome vtkDeformableMedialMesh::FitPass(
         : dmat::CorrespondenceRule::SignedDistance;
       passes.sequence = std::make_unique<dmat::SequenceFit>(
         passes.reference, surface, passes.referenceFrame, in.frameCount(), parameters);
+      const int unreferenced = passes.sequence->result().unreferencedVertices;
+      if (unreferenced > 0)
+      {
+        vtkWarningMacro(<< unreferenced << " of the input's " << surface.vertices.size()
+                        << " points are in no triangle: they are not fitted and not in the "
+                           "bounding box the errors are relative to (their errors are NaN).");
+      }
     }
     passes.sequence->fitFrame(frame, surface, cancelled);
   }

@@ -7,6 +7,7 @@
 #include "dmat/MedialAxisTransform.h"
 #include "dmat/MedialMesh.h"
 #include "dmat/ReconstructionError.h"
+#include "dmat/UnreferencedVertices.h"
 
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
@@ -40,11 +41,27 @@ int vtkMedialAxisTransform::RequestData(
     output->Initialize();
     return 1;
   }
-  dmat::TriangleSurface surface;
+  dmat::TriangleSurface points;
   std::string error;
-  if (!dmat_vtk::toTriangleSurface(input, surface, error))
+  if (!dmat_vtk::toTriangleSurface(input, points, error))
   {
     vtkErrorMacro("Input: " << error);
+    return 0;
+  }
+  // Points in no triangle are not surface: not samples, and not in the box
+  // the errors are relative to.
+  const dmat::TriangleSurface surface = dmat::withoutUnreferencedVertices(points);
+  if (surface.vertices.size() < points.vertices.size())
+  {
+    vtkWarningMacro(<< points.vertices.size() - surface.vertices.size() << " of the input's "
+                    << points.vertices.size()
+                    << " points are in no triangle: they are left out of the transform.");
+  }
+  const std::string spheres = dmat::targetSpheresError(this->NumberOfSpheres);
+  if (!spheres.empty())
+  {
+    vtkErrorMacro(<< "NumberOfSpheres: the medial axis transform needs " << spheres);
+    output->Initialize();
     return 0;
   }
   dmat::MedialAxisParameters parameters;

@@ -19,7 +19,9 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Target number of medial spheres, >= 2 (default 200).
-  vtkSetClampMacro(NumberOfSpheres, int, 2, 100000);
+  /// 2 to 100000 (dmat::kMinTargetSpheres..kMaxTargetSpheres); other values
+  /// are reported by RequestData, as Deformable Medial Mesh does.
+  vtkSetMacro(NumberOfSpheres, int);
   vtkGetMacro(NumberOfSpheres, int);
 
 protected:

@@ -117,12 +117,12 @@
       </IntVectorProperty>
       <IntVectorProperty name="NumberOfSpheres" command="SetNumberOfSpheres" number_of_elements="1"
                          default_values="200">
-        <!-- No maximum here: a 2..5000 slider cannot pick a value; the filter
-             reports values outside 2..5000. -->
+        <!-- No maximum here: a 2..100000 slider cannot pick a value; the filter
+             reports values outside 2..100000. -->
         <IntRangeDomain name="range" min="2" />
         <Documentation>
           The number of spheres of the reference medial mesh that the filter computes on the
-          reference frame (by the medial axis transform, 2 to 5000) when no reference medial
+          reference frame (by the medial axis transform, 2 to 100000) when no reference medial
           mesh is given. Greyed out while a Reference Medial Mesh is connected or a Reference
           Medial Mesh File is set.
         </Documentation>

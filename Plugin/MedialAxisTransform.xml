@@ -25,8 +25,14 @@
       </InputProperty>
       <IntVectorProperty name="NumberOfSpheres" command="SetNumberOfSpheres" number_of_elements="1"
                          default_values="200">
-        <IntRangeDomain name="range" min="2" max="5000" />
-        <Documentation>The number of medial spheres of the result.</Documentation>
+        <!-- No maximum: a 2..100000 slider cannot pick a value; the filter
+             reports values outside 2..100000, as Deformable Medial Mesh does. -->
+        <IntRangeDomain name="range" min="2" />
+        <Documentation>
+          The number of medial spheres of the result, 2 to 100000 (fewer when the surface's
+          initial Voronoi medial mesh has fewer, with a warning). Vertices that no triangle
+          uses are left out, with a warning.
+        </Documentation>
       </IntVectorProperty>
       <Hints>
         <ShowInMenu category="Medial Axis" />

@@ -17,6 +17,7 @@ add_library(dmat_solver STATIC
   dmat/LocalStep.cpp
   dmat/GlobalStep.cpp
   dmat/SurfaceValidation.cpp
+  dmat/UnreferencedVertices.cpp
   dmat/SphereTransfer.cpp
   dmat/ReferenceFrameChoice.cpp
   dmat/Refinement.cpp

@@ -22,6 +22,7 @@ set(DMAT_SOLVER_TESTS
   test_fit_updates
   test_refinement
   test_reference_frame_choice
+  test_unreferenced_vertices
   test_horse_gallop
   test_dmat_fit_cli
   test_dmat_mat_cli

@@ -7,8 +7,9 @@
 # sequence with reference frames 0 and 18 (clamped to the last frame), 200
 # spheres built on each, and writes errors.csv, reference_frames.png and the
 # heatmaps into ~/dmat-study/<source>-<date>-<time>/ (or $DMAT_STUDY_OUT),
-# prints that folder in the Python shell / Output Messages and opens
-# reference_frames.png in a new layout tab.
+# and opens reference_frames.png in a new layout tab with that folder written
+# below it; the folder and any error also go to ParaView's Output Messages
+# window (an error pops it up), so no Python shell is needed.
 #
 # Install: Macros > Import new macro... and pick this file (ParaView copies it
 # into ~/.config/ParaView/Macros/), or run
@@ -55,3 +56,10 @@ try:
     _study_module().run_macro()
 except ImportError as error:
     print("Deformable Medial Axis study: %s" % error)
+    try:  # the GUI's Output Messages window, which pops up on an error
+        from vtkmodules.vtkCommonCore import vtkOutputWindow
+
+        vtkOutputWindow.GetInstance().DisplayErrorText(
+            "Deformable Medial Axis study: %s\n" % error)
+    except Exception:  # noqa: BLE001
+        pass

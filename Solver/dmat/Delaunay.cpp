@@ -95,7 +95,7 @@ int triangulateFacets(qhT* qh)
   {
     text = text.substr(0, kMaxMessage) + "...";
   }
-  throw std::runtime_error("delaunayTetrahedralization: Qhull failed in " + std::string(stage) +
+  throw std::runtime_error("the Delaunay tetrahedralization (Qhull) failed in " + std::string(stage) +
     " (exit code " + std::to_string(exitCode) + "): " + text);
 }
 
@@ -146,7 +146,7 @@ Tetrahedralization delaunayTetrahedralization(const std::vector<Vec3>& points)
   {
     if (!p.allFinite())
     {
-      throw std::invalid_argument("delaunayTetrahedralization: non-finite point coordinate");
+      throw std::invalid_argument("the Delaunay tetrahedralization got a point with a NaN or infinite coordinate");
     }
   }
   const std::vector<int> distinct = distinctPoints(points);

@@ -6,6 +6,7 @@
 #include "dmat/ReconstructionError.h"
 #include "dmat/SequenceFitter.h"
 #include "dmat/Timing.h"
+#include "dmat/UnreferencedVertices.h"
 #include "dmat/VoronoiMedialMesh.h"
 #include "dmat/WindingNumber.h"
 
@@ -59,6 +60,48 @@ std::vector<Vec3> surfaceSamples(const TriangleSurface& s, int extra, unsigned s
   return samples;
 }
 } // namespace
+
+std::string targetSpheresError(int targetSpheres)
+{
+  if (targetSpheres >= kMinTargetSpheres && targetSpheres <= kMaxTargetSpheres)
+  {
+    return {};
+  }
+  return "at least " + std::to_string(kMinTargetSpheres) + " and at most " +
+    std::to_string(kMaxTargetSpheres) + " spheres, got " + std::to_string(targetSpheres);
+}
+
+void MedialAxisParameters::validate() const
+{
+  const std::string spheres = targetSpheresError(targetSpheres);
+  if (!spheres.empty())
+  {
+    throw std::invalid_argument("the medial axis needs " + spheres);
+  }
+  if (!(extraSampleRatio >= 0.0) || extraSampleRatio > 100.0)
+  {
+    throw std::invalid_argument("the extra sample ratio must be in [0, 100]");
+  }
+  if (!(relativeStabilityOffset >= 0.0) || !std::isfinite(relativeStabilityOffset))
+  {
+    throw std::invalid_argument("the stability offset must be finite and >= 0");
+  }
+  if (contactWeights.empty() || contactWeights.size() > 8)
+  {
+    throw std::invalid_argument("the medial axis needs 1 to 8 contact weights");
+  }
+  for (double w : contactWeights)
+  {
+    if (!(w >= 0.0) || !std::isfinite(w))
+    {
+      throw std::invalid_argument("contact weights must be finite and >= 0");
+    }
+  }
+  if (!(maxFlatFraction >= 0.0) || maxFlatFraction > 1.0)
+  {
+    throw std::invalid_argument("the flat tetrahedra fraction must be in [0, 1]");
+  }
+}
 
 std::vector<SphereQuadric> slabTangentQuadrics(const MedialMesh& mesh)
 {
@@ -189,11 +232,14 @@ MedialAxisResult transformOfUnitSurface(const TriangleSurface& surface,
   const std::function<void(double)>& progress);
 } // namespace
 
-MedialAxisResult medialAxisTransform(const TriangleSurface& surface,
+MedialAxisResult medialAxisTransform(const TriangleSurface& input,
   const MedialAxisParameters& parameters, const std::function<bool()>& cancelled,
   const std::function<void(double)>& progress)
 {
-  validateTriangleSurface(surface, "the surface");
+  parameters.validate();
+  validateTriangleSurface(input, "the surface");
+  // Vertices no triangle uses are not surface (they would be samples).
+  const TriangleSurface surface = withoutUnreferencedVertices(input);
   // The transform works on the surface moved and scaled to a box of size 1
   // about the origin, and its spheres are moved back: Qhull and the
   // quadrics' squared terms see coordinates of order 1 whatever the model's
@@ -226,6 +272,7 @@ MedialAxisResult medialAxisTransform(const TriangleSurface& surface,
     unit.vertices.push_back(v / scale - centre / scale);
   }
   MedialAxisResult result = transformOfUnitSurface(unit, parameters, cancelled, progress);
+  result.unreferencedVertices = static_cast<int>(input.vertices.size() - surface.vertices.size());
   for (Vec3& c : result.mesh.centers)
   {
     c = centre + scale * c;
@@ -252,30 +299,6 @@ MedialAxisResult transformOfUnitSurface(const TriangleSurface& surface,
   const MedialAxisParameters& parameters, const std::function<bool()>& cancelled,
   const std::function<void(double)>& progress)
 {
-  if (parameters.targetSpheres < 2)
-  {
-    throw std::invalid_argument("the medial axis needs at least 2 spheres, got " +
-      std::to_string(parameters.targetSpheres));
-  }
-  if (!(parameters.extraSampleRatio >= 0.0) || parameters.extraSampleRatio > 100.0)
-  {
-    throw std::invalid_argument("the extra sample ratio must be in [0, 100]");
-  }
-  if (!(parameters.relativeStabilityOffset >= 0.0) || !std::isfinite(parameters.relativeStabilityOffset))
-  {
-    throw std::invalid_argument("the stability offset must be finite and >= 0");
-  }
-  if (parameters.contactWeights.empty() || parameters.contactWeights.size() > 8)
-  {
-    throw std::invalid_argument("the medial axis needs 1 to 8 contact weights");
-  }
-  for (double w : parameters.contactWeights)
-  {
-    if (!(w >= 0.0) || !std::isfinite(w))
-    {
-      throw std::invalid_argument("contact weights must be finite and >= 0");
-    }
-  }
   const auto report = [&](double fraction) {
     if (progress)
     {
@@ -378,7 +401,7 @@ MedialAxisResult transformOfUnitSurface(const TriangleSurface& surface,
   {
     if (!e.empty())
     {
-      throw std::runtime_error("medialAxisTransform: " + e);
+      throw std::runtime_error("the medial axis transform failed: " + e);
     }
   }
   // The candidate nearest the target sphere count (one whose collapses got

@@ -9,10 +9,20 @@
 #include "dmat/MedialSimplification.h"
 
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace dmat
 {
+/// The sphere counts the transform takes: one rule for both tools and both
+/// filters (above it the transform returns the initial Voronoi medial mesh
+/// of any surface of up to about 30,000 vertices anyway).
+constexpr int kMinTargetSpheres = 2;
+constexpr int kMaxTargetSpheres = 100000;
+/// "" for a sphere count the transform takes, else why not ("at least 2
+/// and at most 100000 spheres, got 0"): the message of every front end.
+std::string targetSpheresError(int targetSpheres);
+
 struct MedialAxisParameters
 {
   int targetSpheres = 200;
@@ -39,6 +49,10 @@ struct MedialAxisParameters
   double maxFlatFraction = 1e-3;
   bool slabQuadrics = true;
   std::vector<double> contactWeights = {0.1, 0.0};
+
+  /// Throws std::invalid_argument naming the first parameter out of range
+  /// (targetSpheres outside kMinTargetSpheres..kMaxTargetSpheres, ...).
+  void validate() const;
 };
 
 struct MedialAxisResult
@@ -49,6 +63,9 @@ struct MedialAxisResult
   int initialEdges = 0;
   int initialTriangles = 0;
   int forcedCollapses = 0;
+  /// Vertices of the input that no triangle uses: left out (not samples,
+  /// not in the box the transform is scaled to).
+  int unreferencedVertices = 0;
   bool refined = false;             ///< the refinement was kept
   bool jittered = false;            ///< the kept result is of jittered samples (maxFlatFraction)
   double contactWeight = 0.0;       ///< the kept candidate's

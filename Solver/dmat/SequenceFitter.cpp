@@ -3,6 +3,9 @@
 #include "dmat/Correspondence.h"
 #include "dmat/SphereTransfer.h"
 #include "dmat/Timing.h"
+#include "dmat/UnreferencedVertices.h"
+
+#include <limits>
 
 #include <cstdio>
 #include <stdexcept>
@@ -50,7 +53,7 @@ SequenceFit::SequenceFit(const MedialMesh& reference, const TriangleSurface& ref
   : frameNames_(std::move(frameNames))
   , reference_(reference)
   , parameters_(parameters)
-  , referenceVertices_(referenceSurface.vertices)
+  , vertexCount_(referenceSurface.vertices.size())
   , referenceTriangles_(referenceSurface.triangles)
 {
   parameters.validate();
@@ -65,8 +68,16 @@ SequenceFit::SequenceFit(const MedialMesh& reference, const TriangleSurface& ref
       " is out of range (the sequence has " + std::to_string(frameCount) + " frames)");
   }
   validateTriangleSurface(referenceSurface, frameName(referenceFrame));
+  referenced_ = referencedVertices(referenceSurface.triangles, vertexCount_);
+  result_.unreferencedVertices = static_cast<int>(vertexCount_ - referenced_.size());
+  if (result_.unreferencedVertices == 0)
+  {
+    referenced_.clear();
+  }
+  referenceVertices_ = referenced_.empty() ? referenceSurface.vertices
+                                           : selectedPoints(referenceSurface.vertices, referenced_);
   result_.referenceFrame = referenceFrame;
-  result_.referenceDiagonal = boundingBoxDiagonal(referenceSurface.vertices);
+  result_.referenceDiagonal = boundingBoxDiagonal(referenceVertices_);
   if (!(result_.referenceDiagonal > 0.0))
   {
     throw std::invalid_argument("the reference frame's bounding box is a point");
@@ -86,23 +97,24 @@ SequenceFit::SequenceFit(const MedialMesh& reference, const TriangleSurface& ref
 
   const auto correspondenceStart = Clock::now();
   result_.primitives = medialPrimitives(reference_);
-  result_.correspondences = computeCorrespondences(
-    referenceSurface.vertices, reference_, result_.primitives, parameters.correspondenceRule);
+  correspondences_ = computeCorrespondences(
+    referenceVertices_, reference_, result_.primitives, parameters.correspondenceRule);
+  result_.correspondences = onFrameVertices(correspondences_, Correspondence{});
   result_.correspondenceSeconds = secondsSince(correspondenceStart);
   // The correspondence of each vertex is a good first guess of the primitive
   // nearest to it in every frame, which speeds the envelope queries up.
-  hints_.resize(result_.correspondences.size());
+  hints_.resize(correspondences_.size());
   for (std::size_t i = 0; i < hints_.size(); ++i)
   {
-    hints_[i] = result_.correspondences[i].primitive;
+    hints_[i] = correspondences_[i].primitive;
   }
   // The unfitted reference mesh on its own frame, reported beside the fit.
   result_.unfittedReferenceErrors = relativeErrorStats(
-    envelopeDistances(referenceSurface.vertices, reference_.centers, reference_.radii,
+    envelopeDistances(referenceVertices_, reference_.centers, reference_.radii,
       result_.primitives, hints_),
     result_.referenceDiagonal);
   fitter_ = std::make_unique<FrameFitter>(
-    reference_, result_.primitives, result_.correspondences, parameters);
+    reference_, result_.primitives, correspondences_, parameters);
   result_.frames.resize(frameCount);
 }
 
@@ -134,16 +146,42 @@ void SequenceFit::checkFrame(int k, const TriangleSurface& surface) const
   {
     throw std::invalid_argument(frameName(k) + " is out of range");
   }
-  if (surface.vertices.size() != referenceVertices_.size())
+  if (surface.vertices.size() != vertexCount_)
   {
     throw std::invalid_argument(frameName(k) + " has " + std::to_string(surface.vertices.size()) +
-      " vertices, the reference frame " + std::to_string(referenceVertices_.size()));
+      " vertices, the reference frame " + std::to_string(vertexCount_));
   }
   if (surface.triangles != referenceTriangles_)
   {
     throw std::invalid_argument(frameName(k) + " has different triangles from the reference frame");
   }
   validateTriangleSurface(surface, frameName(k));
+}
+
+const std::vector<Vec3>& SequenceFit::fittedVertices(
+  const TriangleSurface& surface, std::vector<Vec3>& storage) const
+{
+  if (referenced_.empty())
+  {
+    return surface.vertices;
+  }
+  storage = selectedPoints(surface.vertices, referenced_);
+  return storage;
+}
+
+template <typename T>
+std::vector<T> SequenceFit::onFrameVertices(const std::vector<T>& fitted, const T& unreferenced) const
+{
+  if (referenced_.empty())
+  {
+    return fitted;
+  }
+  std::vector<T> all(vertexCount_, unreferenced);
+  for (std::size_t n = 0; n < referenced_.size(); ++n)
+  {
+    all[static_cast<std::size_t>(referenced_[n])] = fitted[n];
+  }
+  return all;
 }
 
 FrameFit SequenceFit::fitFromNeighbour(int k, const std::vector<Vec3>& vertices,
@@ -172,7 +210,7 @@ FrameFit SequenceFit::fitFromNeighbour(int k, const std::vector<Vec3>& vertices,
   if (start != FrameStart::Neighbour)
   {
     transferred = transferredCenters(
-      primitives, result_.correspondences, referenceVertices_, vertices, reference_.centers);
+      primitives, correspondences_, referenceVertices_, vertices, reference_.centers);
   }
   if (start != FrameStart::Transferred)
   {
@@ -203,6 +241,8 @@ const FrameResult& SequenceFit::fitFrame(
   int k, const TriangleSurface& surface, const std::function<bool()>& cancelled)
 {
   checkFrame(k, surface);
+  std::vector<Vec3> storage;
+  const std::vector<Vec3>& vertices = fittedVertices(surface, storage);
   FrameResult out;
   out.frame = k;
   const auto fitStart = Clock::now();
@@ -210,15 +250,15 @@ const FrameResult& SequenceFit::fitFrame(
   if (k == result_.referenceFrame)
   {
     // The reference frame starts from the reference medial mesh itself.
-    fit = fitter_->fit(surface.vertices, reference_.centers, reference_.radii, cancelled);
+    fit = fitter_->fit(vertices, reference_.centers, reference_.radii, cancelled);
     out.start = FrameStart::Transferred;
   }
   else
   {
-    fit = fitFromNeighbour(k, surface.vertices, cancelled, out.start);
+    fit = fitFromNeighbour(k, vertices, cancelled, out.start);
   }
   out.fitSeconds = secondsSince(fitStart);
-  return record(k, surface.vertices, std::move(fit), std::move(out));
+  return record(k, vertices, std::move(fit), std::move(out));
 }
 
 const FrameResult& SequenceFit::fitFrameFrom(int k, const TriangleSurface& surface,
@@ -232,6 +272,8 @@ const FrameResult& SequenceFit::fitFrameFrom(int k, const TriangleSurface& surfa
     throw std::invalid_argument(
       frameName(k) + ": the start does not have the reference medial mesh's spheres");
   }
+  std::vector<Vec3> storage;
+  const std::vector<Vec3>& vertices = fittedVertices(surface, storage);
   FrameResult out;
   out.frame = k;
   out.start = FrameStart::Given;
@@ -239,7 +281,7 @@ const FrameResult& SequenceFit::fitFrameFrom(int k, const TriangleSurface& surfa
   FrameFit fit;
   if (parameters_.footprintUpdates == 0)
   {
-    fit = fitter_->fit(surface.vertices, centers, radii, cancelled);
+    fit = fitter_->fit(vertices, centers, radii, cancelled);
   }
   else
   {
@@ -247,25 +289,27 @@ const FrameResult& SequenceFit::fitFrameFrom(int k, const TriangleSurface& surfa
     // a start near the fit, e.g. the same frame's fit before a refinement,
     // is then already an update round.
     const std::vector<Mat3> identity(result_.primitives.size(), Mat3::Identity());
-    const std::vector<Correspondence> footprints = frameCorrespondences(surface.vertices,
+    const std::vector<Correspondence> footprints = frameCorrespondences(vertices,
       centers, radii, result_.primitives, identity, parameters_.updateRule, hints_);
-    fit = fitter_->fit(surface.vertices, centers, radii, footprints, cancelled, true);
+    fit = fitter_->fit(vertices, centers, radii, footprints, cancelled, true);
   }
   out.fitSeconds = secondsSince(fitStart);
-  return record(k, surface.vertices, std::move(fit), std::move(out));
+  return record(k, vertices, std::move(fit), std::move(out));
 }
 
 const FrameResult& SequenceFit::record(
   int k, const std::vector<Vec3>& vertices, FrameFit fit, FrameResult out)
 {
   const auto errorStart = Clock::now();
-  out.vertexErrors = std::move(fit.vertexErrors);
-  out.errors = relativeErrorStats(out.vertexErrors, result_.referenceDiagonal);
-  out.vertexPrimitives.resize(fit.correspondences.size());
+  out.errors = relativeErrorStats(fit.vertexErrors, result_.referenceDiagonal);
+  out.vertexErrors =
+    onFrameVertices(fit.vertexErrors, std::numeric_limits<double>::quiet_NaN());
+  std::vector<int> primitives(fit.correspondences.size());
   for (std::size_t i = 0; i < fit.correspondences.size(); ++i)
   {
-    out.vertexPrimitives[i] = fit.correspondences[i].primitive;
+    primitives[i] = fit.correspondences[i].primitive;
   }
+  out.vertexPrimitives = onFrameVertices(primitives, -1);
   out.errorSeconds = secondsSince(errorStart);
   out.centers = std::move(fit.centers);
   out.radii = std::move(fit.radii);

@@ -63,7 +63,11 @@ struct SequenceResult
   int referenceFrame = 0;
   double referenceDiagonal = 0.0;
   std::vector<Primitive> primitives;
+  /// Per vertex of the frames (an unreferenced vertex's has primitive -1).
   std::vector<Correspondence> correspondences;
+  /// Vertices no triangle uses: not fitted, not in the bounding box or the
+  /// error statistics; their per-vertex errors are NaN, their primitives -1.
+  int unreferencedVertices = 0;
   /// The reference medial mesh as given, measured on the reference frame
   /// (the output for the reference frame is its fit; see METHOD.md).
   ErrorStats unfittedReferenceErrors;
@@ -94,7 +98,9 @@ class SequenceFit
 public:
   /// Validates everything and computes the correspondences. Throws
   /// std::invalid_argument for bad input. `frameNames` (optional, one per
-  /// frame) are shown beside the frame index in error messages.
+  /// frame) are shown beside the frame index in error messages. Vertices
+  /// that no triangle uses are dropped (SequenceResult::unreferencedVertices);
+  /// results stay indexed by the frames' own vertices.
   SequenceFit(const MedialMesh& reference, const TriangleSurface& referenceSurface,
     int referenceFrame, int frameCount, const FitParameters& parameters,
     std::vector<std::string> frameNames = {});
@@ -126,6 +132,13 @@ private:
   /// Frame k's surface against the reference frame's (counts, triangles,
   /// finite); throws std::invalid_argument naming the frame.
   void checkFrame(int k, const TriangleSurface& surface) const;
+  /// The frame's referenced vertices (the fit's vertices), in `storage`
+  /// when some vertex is dropped.
+  const std::vector<Vec3>& fittedVertices(
+    const TriangleSurface& surface, std::vector<Vec3>& storage) const;
+  /// Per fitted vertex -> per frame vertex (`unreferenced` for the others).
+  template <typename T>
+  std::vector<T> onFrameVertices(const std::vector<T>& fitted, const T& unreferenced) const;
   FrameFit fitFromNeighbour(int k, const std::vector<Vec3>& vertices,
     const std::function<bool()>& cancelled, FrameStart& taken);
   const FrameResult& record(int k, const std::vector<Vec3>& vertices, FrameFit fit, FrameResult out);
@@ -133,8 +146,13 @@ private:
   std::vector<std::string> frameNames_;
   MedialMesh reference_;
   FitParameters parameters_;
+  std::size_t vertexCount_ = 0;
+  /// The referenced vertices' indices when some vertex is unreferenced, else
+  /// empty (every vertex is fitted). Everything below is over fitted vertices.
+  std::vector<int> referenced_;
   std::vector<Vec3> referenceVertices_;
   std::vector<Triangle> referenceTriangles_;
+  std::vector<Correspondence> correspondences_;
   std::vector<int> hints_;
   std::unique_ptr<FrameFitter> fitter_;
   /// The footprints of the last fitted frame and of the reference frame's

@@ -479,7 +479,7 @@ MedialMesh innerVoronoiMedialMesh(const std::vector<Vec3>& samples, const Inside
 {
   if (samples.size() < 4)
   {
-    throw std::invalid_argument("innerVoronoiMedialMesh: needs at least 4 samples, got " +
+    throw std::invalid_argument("the medial axis needs at least 4 surface points, got " +
       std::to_string(samples.size()));
   }
   const double diagonal = boundingBoxDiagonal(samples);
@@ -517,8 +517,8 @@ MedialMesh innerVoronoiMedialMesh(const std::vector<Vec3>& samples, const Inside
 
   if (std::count(skip.begin(), skip.end(), Skip::None) == 0)
   {
-    throw std::runtime_error("innerVoronoiMedialMesh: no tetrahedron of the " +
-      std::to_string(samples.size()) + " samples has a usable circumsphere (coplanar samples?)");
+    throw std::runtime_error("the surface encloses no volume: no tetrahedron of its " +
+      std::to_string(samples.size()) + " points has a usable circumsphere (are they coplanar?)");
   }
   const std::vector<FlatRegion> flat = flatRegions(dt, skip);
   UnionFind clusters =
@@ -555,8 +555,8 @@ MedialMesh innerVoronoiMedialMesh(const std::vector<Vec3>& samples, const Inside
   }
   if (mesh.centers.empty())
   {
-    throw std::runtime_error("innerVoronoiMedialMesh: no Voronoi vertex of the " +
-      std::to_string(samples.size()) + " samples is inside the shape");
+    throw std::runtime_error("the surface encloses no volume: no centre of the medial axis of its " +
+      std::to_string(samples.size()) + " points is inside it (is it an open sheet?)");
   }
   std::vector<int> tetSphere(tetCount, -1);
   std::vector<char> merged(mesh.centers.size(), 0);

@@ -8,6 +8,7 @@
 #include "dmat/Refinement.h"
 #include "dmat/SequenceFitter.h"
 #include "dmat/Threads.h"
+#include "dmat/UnreferencedVertices.h"
 
 #include <algorithm>
 #include <chrono>
@@ -347,9 +348,9 @@ Options parseOptions(int argc, char** argv)
   {
     usageError("give --medial or --spheres, not both");
   }
-  if (o.spheres < 2)
+  if (!dmat::targetSpheresError(o.spheres).empty())
   {
-    usageError("--spheres must be at least 2");
+    usageError("--spheres must be " + dmat::targetSpheresError(o.spheres));
   }
   if (o.referenceAuto && !o.medial.empty())
   {
@@ -490,12 +491,22 @@ int run(int argc, char** argv)
   // The reference frame is read once: for the medial mesh's check or its
   // computation, and then for the fit.
   std::optional<dmat::TriangleSurface> referenceSurface = readFrame(o.referenceFrame);
+  const std::vector<dmat::Vec3> referencedPoints = dmat::selectedPoints(referenceSurface->vertices,
+    dmat::referencedVertices(referenceSurface->triangles, referenceSurface->vertices.size()));
+  if (referencedPoints.size() < referenceSurface->vertices.size())
+  {
+    std::fprintf(stderr,
+      "dmat-fit: note: %zu of the %zu vertices of %s are in no triangle: they are left out of "
+      "the fit, the bounding box and the errors\n",
+      referenceSurface->vertices.size() - referencedPoints.size(),
+      referenceSurface->vertices.size(), o.frames[o.referenceFrame].c_str());
+  }
   double matSeconds = 0.0;
   const dmat::MedialMesh startReference = [&]() {
     if (!o.medial.empty())
     {
       dmat::MaFileContents contents = dmat::readMaFileContents(o.medial);
-      dmat::checkSpheresFitSurface(contents, o.medial, referenceSurface->vertices);
+      dmat::checkSpheresFitSurface(contents, o.medial, referencedPoints);
       return std::move(contents.mesh);
     }
     const auto t0 = Clock::now();

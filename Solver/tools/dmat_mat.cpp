@@ -6,6 +6,7 @@
 #include "dmat/ObjFile.h"
 #include "dmat/ReconstructionError.h"
 #include "dmat/Threads.h"
+#include "dmat/UnreferencedVertices.h"
 
 #include <chrono>
 #include <cstdio>
@@ -125,6 +126,10 @@ Options parseOptions(int argc, char** argv)
   {
     usageError("give --surface, --spheres and --out, or --surface and --evaluate");
   }
+  if (!evaluating && !dmat::targetSpheresError(o.parameters.targetSpheres).empty())
+  {
+    usageError("--spheres must be " + dmat::targetSpheresError(o.parameters.targetSpheres));
+  }
   return o;
 }
 
@@ -203,7 +208,17 @@ int run(int argc, char** argv)
     dmat::checkWritableFile(o.outPath);
   }
   const auto start = std::chrono::steady_clock::now();
-  const dmat::TriangleSurface surface = dmat::readObjFile(o.surfacePath);
+  const dmat::TriangleSurface read = dmat::readObjFile(o.surfacePath);
+  // (The reader guarantees indices in range.)
+  const dmat::TriangleSurface surface = dmat::withoutUnreferencedVertices(read);
+  if (surface.vertices.size() < read.vertices.size())
+  {
+    std::fprintf(stderr,
+      "dmat-mat: note: %zu of the %zu vertices of %s are in no triangle: they are left out of "
+      "the transform, the bounding box and the errors\n",
+      read.vertices.size() - surface.vertices.size(), read.vertices.size(),
+      o.surfacePath.c_str());
+  }
   dmat::MedialMesh mesh;
   if (evaluating)
   {

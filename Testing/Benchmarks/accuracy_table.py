@@ -48,23 +48,11 @@ def diagonal(path):
 
 def creature_frames(folder):
     """Data/creature as OBJ frames (dmat-fit and dmat-mat read OBJ)."""
-    from paraview import servermanager as sm
-    from paraview.simple import ExtractSurface, OpenDataFile, Triangulate
-    source = OpenDataFile(os.path.join(SOURCE, "Data", "creature", "creature.pvd"))
-    surface = Triangulate(Input=ExtractSurface(Input=source))
-    paths = []
-    for k, t in enumerate(source.TimestepValues):
-        surface.UpdatePipeline(t)
-        data = sm.Fetch(surface)
-        path = os.path.join(folder, "creature_%03d.obj" % k)
-        with open(path, "w") as f:
-            for i in range(data.GetNumberOfPoints()):
-                f.write("v %.17g %.17g %.17g\n" % data.GetPoints().GetPoint(i))
-            for c in range(data.GetNumberOfCells()):
-                ids = data.GetCell(c).GetPointIds()
-                f.write("f %d %d %d\n" % tuple(ids.GetId(j) + 1 for j in range(3)))
-        paths.append(path)
-    return paths
+    sys.path.insert(0, os.path.join(SOURCE, "Testing", "Filters"))
+    import dmat_testing
+
+    return dmat_testing.write_obj_frames(
+        os.path.join(SOURCE, "Data", "creature", "creature.pvd"), folder, "creature_%03d.obj")
 
 
 def fit(frames, reference, spheres, extra):

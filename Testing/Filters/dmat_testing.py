@@ -33,6 +33,34 @@ def numbered_files(folder, extension=".obj"):
     return [os.path.join(folder, n) for n in sorted(names, key=key)]
 
 
+def write_obj_frames(pvd, folder, name="frame_%03d.obj"):
+    """The time steps of a .pvd (or any temporal surface file ParaView opens)
+    as numbered OBJ files in `folder`, for dmat-fit and dmat-mat, which read
+    OBJ; returns their paths in time order."""
+    from paraview import servermanager as sm
+    from paraview.simple import Delete, ExtractSurface, OpenDataFile, Triangulate
+
+    source = OpenDataFile(pvd)
+    extracted = ExtractSurface(Input=source)
+    surface = Triangulate(Input=extracted)
+    paths = []
+    for k, time in enumerate(source.TimestepValues):
+        surface.UpdatePipeline(time)
+        data = sm.Fetch(surface)
+        path = os.path.join(folder, name % k)
+        with open(path, "w") as f:
+            points = data.GetPoints()
+            for i in range(data.GetNumberOfPoints()):
+                f.write("v %.17g %.17g %.17g\n" % points.GetPoint(i))
+            for c in range(data.GetNumberOfCells()):
+                ids = data.GetCell(c).GetPointIds()
+                f.write("f %d %d %d\n" % tuple(ids.GetId(j) + 1 for j in range(3)))
+        paths.append(path)
+    for proxy in (surface, extracted, source):
+        Delete(proxy)
+    return paths
+
+
 def tube_frames():
     return numbered_files(TUBE_DIR)
 

@@ -16,26 +16,9 @@ import tempfile
 
 import dmat_testing as t
 from paraview import servermanager as sm
-from paraview.simple import ExtractSurface, OpenDataFile, Triangulate
+from paraview.simple import OpenDataFile
 
 DMAT_FIT = os.path.join(t.BINARY_DIR, "bin", "dmat-fit")
-
-
-def write_obj_frames(pvd, folder):
-    """The frames of a .pvd as numbered OBJ files (dmat-fit reads OBJ)."""
-    source = OpenDataFile(pvd)
-    surface = Triangulate(Input=ExtractSurface(Input=source))
-    for k, time in enumerate(source.TimestepValues):
-        surface.UpdatePipeline(time)
-        data = sm.Fetch(surface)
-        with open(os.path.join(folder, "frame_%03d.obj" % k), "w") as f:
-            points = data.GetPoints()
-            for i in range(data.GetNumberOfPoints()):
-                f.write("v %.17g %.17g %.17g\n" % points.GetPoint(i))
-            for c in range(data.GetNumberOfCells()):
-                ids = data.GetCell(c).GetPointIds()
-                f.write("f %d %d %d\n" % tuple(ids.GetId(j) + 1 for j in range(3)))
-    return len(source.TimestepValues)
 
 
 def fit(frames, reference, means_out=None):
@@ -105,9 +88,8 @@ def check_filter(pvd, frames):
 
 def main():
     with tempfile.TemporaryDirectory(prefix="dmat_auto_reference_") as folder:
-        count = write_obj_frames(os.path.join(t.SOURCE_DIR, "Data", "creature", "creature.pvd"),
-                                 folder)
-        frames = [os.path.join(folder, "frame_%03d.obj" % k) for k in range(count)]
+        frames = t.write_obj_frames(
+            os.path.join(t.SOURCE_DIR, "Data", "creature", "creature.pvd"), folder)
         check_filter(os.path.join(t.SOURCE_DIR, "Data", "creature", "creature.pvd"), frames)
         check_sequence("creature", frames)
     cat = os.path.join(t.SHARED_DATA_DIR, "cat-poses")

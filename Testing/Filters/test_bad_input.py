@@ -9,6 +9,7 @@ child pvpython with a timeout. Runs on Data/bending-tube only (12 frames of
 626 vertices, a reference medial mesh of 3 spheres).
 """
 import atexit
+import math
 import os
 import shutil
 import subprocess
@@ -573,9 +574,22 @@ def medial_axis_transform_and_no_reference():
     assert "ERROR" not in text, text
     mesh = fetch(lone, idx=0)
     assert mesh.GetNumberOfPoints() == 8 and fit_count(mesh) == 1
-    lone.NumberOfSpheres = 1
-    text = update(lone, TIMES[0])
-    expect_error(lone, text, "at least 2 spheres")
+    # One rule for both filters and both tools (issue 11: MedialAxisTransform
+    # once turned 0 and -5 into 2 silently): 2 to 100000, else an error.
+    for bad in (1, 0, -5, 100001):
+        lone.NumberOfSpheres = bad
+        text = update(lone, TIMES[0])
+        expect_error(lone, text, "NumberOfSpheres",
+                     "at least 2 and at most 100000 spheres, got %d" % bad)
+        transform = MedialAxisTransform(Input=READER, NumberOfSpheres=bad)
+        text = update(transform, TIMES[0])
+        assert "NumberOfSpheres" in text and \
+            "at least 2 and at most 100000 spheres, got %d" % bad in text, text
+        assert fetch(transform).GetNumberOfPoints() == 0
+        transform.NumberOfSpheres = 8
+        assert "ERROR" not in update(transform, TIMES[0])
+        assert fetch(transform).GetNumberOfPoints() == 8
+        Delete(transform)
     lone.ReferenceMedialMesh = MEDIAL
     assert "ERROR" not in update(lone, TIMES[0])
     assert fit_count(fetch(lone, idx=0)) == 2
@@ -797,6 +811,106 @@ def abort_then_property_change():
     aborted_fit(TIMES[-1])
     FIT.proxy.ARAPWeight = 1.25
     FIT.works()
+
+
+def table_column(proxy, name):
+    table = fetch(proxy, idx=2)
+    column = table.GetColumnByName(name)
+    return [column.GetValue(i) for i in range(column.GetNumberOfTuples())]
+
+
+def field_value(data, name):
+    return data.GetFieldData().GetArray(name).GetValue(0)
+
+
+@case
+def stray_vertex_is_not_surface():
+    """A vertex in no triangle (a stray 'v' line) is left out with a warning: the clean fit's errors"""
+    # It once counted as surface: the diagonal grew, so the errors looked
+    # better than the clean run's while the fit was worse (issue 11).
+    folder = os.path.join(TMP, "stray")
+    os.makedirs(folder)
+    stray_frames = []
+    for path in FRAMES:
+        target = os.path.join(folder, os.path.basename(path))
+        write_lines(target, read_lines(path) + ["v 1000 0 0"])
+        stray_frames.append(target)
+    stray = TriangleOBJSeriesReader(FileNames=stray_frames)
+    clean = DeformableMedialMesh(Input=READER, ReferenceMedialMesh=MEDIAL)
+    fit = DeformableMedialMesh(Input=stray, ReferenceMedialMesh=MEDIAL)
+    transform = MedialAxisTransform(Input=stray, NumberOfSpheres=8)
+    clean_transform = MedialAxisTransform(Input=READER, NumberOfSpheres=8)
+    try:
+        assert "ERROR" not in update(clean, TIMES[3])
+        text = update(fit, TIMES[3])
+        assert "ERROR" not in text, text
+        assert "1 of the input's 627 points are in no triangle" in text, text
+        print("   warning: %s" % first_message(text))
+        for column in ("MeanError", "MaxError"):
+            got, want = table_column(fit, column), table_column(clean, column)
+            assert got == want, (column, got[:3], want[:3])
+        surface = fetch(fit, idx=1)
+        assert surface.GetNumberOfPoints() == 627, surface.GetNumberOfPoints()
+        errors = surface.GetPointData().GetArray("RelativeReconstructionError")
+        assert math.isnan(errors.GetValue(626)), errors.GetValue(626)
+        clean_errors = fetch(clean, idx=1).GetPointData().GetArray("RelativeReconstructionError")
+        assert all(errors.GetValue(i) == clean_errors.GetValue(i) for i in range(626))
+        print("   frame errors equal the clean surface's; the stray point's error is NaN")
+        text = update(transform, TIMES[0])
+        assert "ERROR" not in text and "in no triangle" in text, text
+        assert "ERROR" not in update(clean_transform, TIMES[0])
+        got, want = fetch(transform), fetch(clean_transform)
+        for name in ("MeanError", "MaxError", "SurfaceDiagonal"):
+            assert field_value(got, name) == field_value(want, name), name
+        print("   MedialAxisTransform: the clean surface's medial mesh and errors")
+    finally:
+        for proxy in (transform, clean_transform, fit, clean, stray):
+            Delete(proxy)
+
+
+@case
+def coordinates_of_1e130():
+    """A surface at 1e130: MedialAxisTransform works, the fit refuses it with a message"""
+    # Qhull once segfaulted on it and killed pvpython (issue 11).
+    folder = os.path.join(TMP, "huge")
+    os.makedirs(folder)
+    huge_frames = []
+    for path in FRAMES[:3]:
+        lines = []
+        for line in read_lines(path):
+            if line.startswith("v "):
+                line = "v " + " ".join(repr(float(w) * 1e130) for w in line.split()[1:4])
+            lines.append(line)
+        target = os.path.join(folder, os.path.basename(path))
+        write_lines(target, lines)
+        huge_frames.append(target)
+    huge = TriangleOBJSeriesReader(FileNames=huge_frames)
+    transform = MedialAxisTransform(Input=huge, NumberOfSpheres=8)
+    unit = MedialAxisTransform(Input=READER, NumberOfSpheres=8)
+    fit = DeformableMedialMesh(Input=huge, NumberOfSpheres=8)
+    try:
+        text = update(transform, 0.0)
+        assert "ERROR" not in text, text
+        mesh = fetch(transform)
+        assert mesh.GetNumberOfPoints() == 8, mesh.GetNumberOfPoints()
+        assert "ERROR" not in update(unit, 0.0)
+        reference = fetch(unit)
+        mean, want = field_value(mesh, "MeanError"), field_value(reference, "MeanError")
+        assert abs(mean - want) <= 0.25 * want, (mean, want)
+        radius = mesh.GetPointData().GetArray("Radius").GetRange()[1]
+        want = reference.GetPointData().GetArray("Radius").GetRange()[1] * 1e130
+        assert abs(radius - want) <= 0.1 * want, (radius, want)
+        print("   MedialAxisTransform: 8 spheres, mean error %.3g (unit surface %.3g)"
+              % (mean, field_value(reference, "MeanError")))
+        text = update(fit, 0.0)
+        expect_error(fit, text, "diagonals from 1e-100 to 1e100", "rescale the input")
+        fit.Input = READER
+        assert "ERROR" not in update(fit, TIMES[0])
+        assert fetch(fit, idx=0).GetNumberOfPoints() == 8
+        print("   the same filter fits once the input is of ordinary size")
+    finally:
+        for proxy in (fit, unit, transform, huge):
+            Delete(proxy)
 
 
 @case

@@ -93,11 +93,41 @@ def inner(marker):
         else:
             problems.append("the fit in the GUI gave %d surface points, FitCount %s"
                             % (surface.GetNumberOfPoints(), count and count.GetValue(0)))
+        check_macro_in_gui(simple, reader, lines, problems)
     except Exception:  # noqa: BLE001  (everything goes to the marker)
         problems.append("exception:\n" + traceback.format_exc())
     with open(marker, "w") as f:
         f.write(("FAIL\n" + "\n".join(problems) + "\n") if problems else "OK\n")
         f.write("\n".join(lines) + "\n")
+
+
+def check_macro_in_gui(simple, reader, lines, problems):
+    """The study macro as the Macros menu runs it, on the active source: a
+    GUI user sees where the results went without the Python shell (the
+    folder below the picture in the new layout; the Output Messages window
+    gets it too)."""
+    import tempfile
+
+    out = os.path.join(tempfile.mkdtemp(prefix="dmat_gui_macro_"), "study")
+    os.environ["DMAT_STUDY_OUT"] = out
+    macro = os.path.join(os.environ["DMAT_SOURCE_DIR"], "Plugin", "Python",
+                         "DeformableMedialAxisStudy.py")
+    simple.SetActiveSource(reader)
+    namespace = {"__name__": "__main__", "__file__": macro}
+    with open(macro) as f:
+        exec(compile(f.read(), macro, "exec"), namespace)
+    if not os.path.isfile(os.path.join(out, "errors.csv")):
+        problems.append("the macro wrote no errors.csv into %s" % out)
+        return
+    layouts = [name for (name, _), proxy in simple.GetLayouts().items()
+               if name.startswith("DMAT study: ")]
+    captions = [proxy.Text for (name, _), proxy in simple.GetSources().items()
+                if name == "output folder"]
+    if layouts and captions and out in captions[0]:
+        lines.append("the macro opened layout %r with the caption %r" % (layouts[0], captions[0]))
+    else:
+        problems.append("the macro's result view: layouts %s, captions %s (expected %s)"
+                        % (layouts, captions, out))
 
 
 def outer(paraview, xvfb):

@@ -2,7 +2,8 @@
 0 and the last frame on Data/creature/creature.pvd when it exists, else the
 bending tube. The heatmaps are the expected files (both reference frames x
 their own frames and the worst frame, the one with the largest mean error in
-errors.csv), 1200 x 600 PNGs, not blank, with the Cool to Warm colour map on
+errors.csv), PNGs 1200 wide and as high as the surface's shape asks (the
+surface filling the room between label and colour bar), not blank, with the Cool to Warm colour map on
 the surface (blue pixels in the left view above the colour bar of every heatmap, red ones in
 the worst), the
 grey envelope in the right view, and one colour scale for all of them (the
@@ -23,8 +24,10 @@ from paraview.simple import *  # noqa: F401,F403  (the plugin comes through PV_P
 import dmat_testing as t
 import study_testing as st
 
-SIZE = (1200, 600)
-BAR_ROWS = 0.12  # the colour bar's bottom rows of the left view (its labels and title are above)
+WIDTH = 1200  # two views; the height follows the surface's shape (heatmaps.py)
+HEIGHTS = (360, 900)
+LABEL_BAND, BAR_BAND = 72, 110  # pixels of the label lines and of the colour bar (heatmaps.py)
+BAR_ROWS = 60  # the colour bar's own bottom rows of the left view (its labels and title are above)
 
 
 def classify(pixels):
@@ -35,13 +38,34 @@ def classify(pixels):
     return blue, red
 
 
-def check_heatmap(path):
+def check_framing(path, left, height):
+    """The surface fills the room between the label and the colour bar (it
+    once left the lower half of the image empty): its pixels span at least
+    85 % of the room's width or height, centred in it within 8 % of the room."""
+    room = left[LABEL_BAND: height - BAR_BAND]
+    drawn = ~(room >= 250).all(axis=2)
+    rows, columns = numpy.nonzero(drawn)
+    assert rows.size > 0, (path, "nothing drawn between the label and the colour bar")
+    span_y = (rows.max() - rows.min() + 1) / room.shape[0]
+    span_x = (columns.max() - columns.min() + 1) / room.shape[1]
+    centre_y = (rows.max() + rows.min()) / 2.0 / room.shape[0]
+    centre_x = (columns.max() + columns.min()) / 2.0 / room.shape[1]
+    print("   %s: %d x %d, the surface spans %.0f %% x %.0f %% of its room, centre at "
+          "(%.2f, %.2f)" % (os.path.basename(path), left.shape[1] * 2, height, 100 * span_x,
+                            100 * span_y, centre_x, centre_y))
+    assert max(span_x, span_y) >= 0.85, (path, span_x, span_y)
+    assert abs(centre_x - 0.5) <= 0.08 and abs(centre_y - 0.5) <= 0.08, (path, centre_x, centre_y)
+
+
+def check_heatmap(path, size=None):
     width, height, pixels = st.read_png(path)
-    assert (width, height) == SIZE, (path, width, height)
+    assert width == WIDTH and HEIGHTS[0] <= height <= HEIGHTS[1], (path, width, height)
+    assert size is None or (width, height) == size, (path, (width, height), size)
     st.check_not_blank(path, pixels, min_colours=100)
     left, right = pixels[:, : width // 2], pixels[:, width // 2:]
-    bar_top = int(height * (1 - BAR_ROWS))
-    surface = left[int(0.12 * height): int(0.75 * height)]  # below the label, above the bar
+    check_framing(path, left, height)
+    bar_top = height - BAR_ROWS
+    surface = left[LABEL_BAND: height - BAR_BAND]  # below the label, above the bar
     blue, red = classify(surface)
     white = (right == 255).all(axis=2)
     grey = (numpy.abs(right.astype(int) - right[:, :, :1].astype(int)).max(axis=2) <= 12) & ~white
@@ -51,7 +75,7 @@ def check_heatmap(path):
     assert grey.sum() >= 0.03 * right.shape[0] * right.shape[1], (path, grey.sum())
     bar_blue, bar_red = classify(left[bar_top:])
     assert bar_blue.sum() >= 200 and bar_red.sum() >= 200, (path, bar_blue.sum(), bar_red.sum())
-    return left[bar_top:], int(red.sum())
+    return left[bar_top:], int(red.sum()), (width, height)
 
 
 def check_study(tmp):
@@ -89,10 +113,11 @@ def check_study(tmp):
     keep = os.path.join(t.BINARY_DIR, "Testing", "study")
     shutil.rmtree(keep, ignore_errors=True)
     os.makedirs(keep, exist_ok=True)
-    bars, reds = [], []
+    bars, reds, size = [], [], None
     for file_name in expected:
         shutil.copy(os.path.join(out, file_name), keep)
-        bar, red = check_heatmap(os.path.join(out, file_name))
+        # Every heatmap of a study has the same size.
+        bar, red, size = check_heatmap(os.path.join(out, file_name), size)
         bars.append(bar)
         reds.append(red)
     # The top of the shared scale is the 99th percentile of all the vertex

@@ -405,3 +405,33 @@ TEST(DmatFitCli, AbsurdSpheresAreRejectedWithFileAndLine)
     EXPECT_TRUE(contains(run.output, phrase)) << phrase << "\n" << run.output;
   }
 }
+
+TEST(DmatFitCli, VerticesInNoTriangleAreLeftOutWithANote)
+{
+  // A stray `v` line once counted as surface: it inflated the diagonal, so
+  // the errors looked better than the clean run's (issue 11).
+  const dmat_test::TempDir tmp("cli");
+  const std::string dir = tmp.path();
+  std::filesystem::create_directories(dir + "/clean");
+  std::filesystem::create_directories(dir + "/stray");
+  writeCapsuleFrames(dir + "/clean", 3);
+  for (int k = 0; k < 3; ++k)
+  {
+    const std::string name = "/f" + std::to_string(k) + ".obj";
+    std::ofstream(dir + "/stray" + name) << fileBytes(dir + "/clean" + name) << "v 10 0 0\n";
+  }
+  // Both without --medial: the medial axis transform too must ignore it.
+  const std::string common = " --spheres 8 --arap-weight 0.1";
+  const ToolRun clean = runFit("--frames-dir " + dir + "/clean" + common + " --out " + dir + "/a");
+  const ToolRun stray = runFit("--frames-dir " + dir + "/stray" + common + " --out " + dir + "/b");
+  ASSERT_EQ(clean.status, 0) << clean.output;
+  ASSERT_EQ(stray.status, 0) << stray.output;
+  EXPECT_FALSE(contains(clean.output, "in no triangle")) << clean.output;
+  EXPECT_TRUE(contains(stray.output,
+    "note: 1 of the 207 vertices of " + dir + "/stray/f0.obj are in no triangle"))
+    << stray.output;
+  // The same fit: the same table and the same medial meshes, byte for byte.
+  EXPECT_EQ(fileBytes(dir + "/b/errors.csv"), fileBytes(dir + "/a/errors.csv"));
+  EXPECT_EQ(fileBytes(dir + "/b/frame_0002.ma"), fileBytes(dir + "/a/frame_0002.ma"));
+  EXPECT_FALSE(fileBytes(dir + "/a/errors.csv").empty());
+}

@@ -10,6 +10,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <regex>
+#include <sstream>
 #include <string>
 
 #include <unistd.h>
@@ -206,4 +208,82 @@ TEST(DmatMatCli, EvaluateChecksTheSpheresAgainstTheSurfaceAndFoldersSaySo)
   run = runMat("--surface " + tmp.path() + "/shape.obj --evaluate " + tmp.path() + "/far.ma");
   EXPECT_EQ(run.status, 1) << run.output;
   EXPECT_TRUE(contains(run.output, "shape.obj: is a folder, not a file")) << run.output;
+}
+
+TEST(DmatMatCli, VerticesInNoTriangleAreLeftOutWithANote)
+{
+  // A stray vertex at 1e10 once failed with "no Voronoi vertex ... is inside
+  // the shape" (issue 11); now the clean surface's medial mesh and errors.
+  const dmat_test::TempDir tmp("mat-cli");
+  const std::string surface = writeCapsule(tmp.path());
+  const std::string stray = tmp.path() + "/stray.obj";
+  std::ofstream(stray) << "v 1e10 0 0\n" << fileBytes(surface);
+  const ToolRun a = runMat("--surface " + surface + " --spheres 20 --out " + tmp.path() + "/a.ma");
+  // The stray vertex is the first: every face index of the file is shifted.
+  std::string shifted;
+  {
+    std::istringstream in(fileBytes(surface));
+    for (std::string line; std::getline(in, line);)
+    {
+      if (line.rfind("f ", 0) == 0)
+      {
+        std::istringstream face(line.substr(2));
+        shifted += "f";
+        for (int i; face >> i;)
+        {
+          shifted += " " + std::to_string(i + 1);
+        }
+        shifted += "\n";
+      }
+      else
+      {
+        shifted += line + "\n";
+      }
+    }
+  }
+  std::ofstream(stray) << "v 1e10 0 0\n" << shifted;
+  const ToolRun b = runMat("--surface " + stray + " --spheres 20 --out " + tmp.path() + "/b.ma");
+  ASSERT_EQ(a.status, 0) << a.output;
+  ASSERT_EQ(b.status, 0) << b.output;
+  EXPECT_TRUE(contains(b.output, "in no triangle: they are left out")) << b.output;
+  EXPECT_FALSE(contains(a.output, "in no triangle")) << a.output;
+  EXPECT_EQ(fileBytes(tmp.path() + "/b.ma"), fileBytes(tmp.path() + "/a.ma"));
+  const auto errorLine = [](const std::string& output) {
+    const std::size_t at = output.find("surface_to_envelope");
+    return output.substr(at, output.find('\n', at) - at);
+  };
+  EXPECT_EQ(errorLine(b.output), errorLine(a.output));
+}
+
+TEST(DmatMatCli, SphereCountsFollowTheOneRuleOfEveryFrontEnd)
+{
+  // 2 to 100000 in both tools and both filters (MedialAxisTransform once
+  // turned 0 and -5 into 2 silently).
+  const dmat_test::TempDir tmp("mat-spheres");
+  const std::string surface = writeCapsule(tmp.path());
+  for (const char* bad : {"1", "0", "-5", "100001"})
+  {
+    const ToolRun run =
+      runMat("--surface " + surface + " --spheres " + bad + " --out " + tmp.path() + "/y.ma");
+    EXPECT_EQ(run.status, 1) << bad << "\n" << run.output;
+    EXPECT_TRUE(contains(run.output,
+      std::string("--spheres must be at least 2 and at most 100000 spheres, got ") + bad))
+      << run.output;
+    EXPECT_FALSE(std::filesystem::exists(tmp.path() + "/y.ma"));
+  }
+}
+
+TEST(DmatMatCli, FailuresOfTheTransformSayWhatIsWrongWithoutInternalNames)
+{
+  // Issue 11 item 6: "innerVoronoiMedialMesh: no Voronoi vertex ..." named
+  // a function a user has never heard of.
+  const dmat_test::TempDir tmp("mat-flat");
+  const ToolRun run = runMat(
+    "--surface " + writeFlatSquare(tmp.path()) + " --spheres 4 --out " + tmp.path() + "/y.ma");
+  EXPECT_EQ(run.status, 1) << run.output;
+  EXPECT_TRUE(contains(run.output, "the surface encloses no volume")) << run.output;
+  // No camelCase identifier followed by a colon (a function name).
+  const std::regex functionName("[a-z]+[A-Z][A-Za-z]*:");
+  EXPECT_FALSE(std::regex_search(run.output, functionName)) << run.output;
+  EXPECT_FALSE(std::filesystem::exists(tmp.path() + "/y.ma"));
 }

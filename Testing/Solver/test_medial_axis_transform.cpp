@@ -18,6 +18,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -363,4 +365,41 @@ TEST(MedialAxisTransform, AnyScaleOfTheSurfaceGivesTheSameMedialMesh)
     // About the box's half thickness, 0.3, like the unit surface's.
     EXPECT_NEAR(largest, unitLargest, 0.1 * unitLargest) << scale;
   }
+}
+
+TEST(MedialAxisTransform, ParametersOutOfRangeAreRefusedByName)
+{
+  const TriangleSurface box = dmat_test::boxSurface(Vec3(0, 0, 0), Vec3(2, 1.4, 0.6), 0.2);
+  const auto refused = [&](const MedialAxisParameters& p, const std::string& phrase) {
+    try
+    {
+      medialAxisTransform(box, p);
+    }
+    catch (const std::invalid_argument& e)
+    {
+      return std::string(e.what()).find(phrase) != std::string::npos;
+    }
+    return false;
+  };
+  MedialAxisParameters p;
+  EXPECT_NO_THROW(p.validate());
+  for (int spheres : {1, 0, -5, kMaxTargetSpheres + 1})
+  {
+    p.targetSpheres = spheres;
+    EXPECT_TRUE(refused(p, "at least 2 and at most 100000 spheres, got " + std::to_string(spheres)));
+  }
+  p = MedialAxisParameters{};
+  p.extraSampleRatio = -1.0;
+  EXPECT_TRUE(refused(p, "extra sample ratio"));
+  p = MedialAxisParameters{};
+  p.relativeStabilityOffset = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(refused(p, "stability offset"));
+  p = MedialAxisParameters{};
+  p.contactWeights = {};
+  EXPECT_TRUE(refused(p, "contact weights"));
+  p = MedialAxisParameters{};
+  p.maxFlatFraction = std::nan("");
+  EXPECT_TRUE(refused(p, "flat tetrahedra fraction"));
+  EXPECT_EQ(targetSpheresError(2), "");
+  EXPECT_EQ(targetSpheresError(kMaxTargetSpheres), "");
 }

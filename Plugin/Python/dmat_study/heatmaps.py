@@ -8,7 +8,12 @@ import os
 from .messages import say
 from .plots import pct
 
-HEATMAP_SIZE = (1200, 600)  # pixels of a heatmap (two views of 600 x 600)
+HEATMAP_WIDTH = 1200  # pixels of a heatmap: two views side by side
+# Pixels of each view kept free: the three label lines at the top, the colour
+# bar at the bottom, a margin at the sides. The image's height follows the
+# surface's shape (a galloping horse is twice as wide as high), within limits.
+LABEL_BAND, BAR_BAND, SIDE_MARGIN = 72, 110, 24
+HEATMAP_HEIGHTS = (360, 900)
 ENVELOPE_RESOLUTION = 24
 
 
@@ -57,6 +62,46 @@ def view_direction(bounds):
     return direction, up
 
 
+def cross(a, b):
+    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+
+
+def projected_extents(bounds, direction, up):
+    """Width and height of the bounding box as seen looking along -direction
+    with `up` up (parallel projection)."""
+    right = cross([-d for d in direction], up)
+    extents = [bounds[2 * d + 1] - bounds[2 * d] for d in range(3)]
+    return (sum(abs(r) * e for r, e in zip(right, extents)),
+            sum(abs(u) * e for u, e in zip(up, extents)))
+
+
+def heatmap_size(bounds, direction, up):
+    """(width, height) of the heatmap image: the surface drawn as wide as a
+    view allows, plus the label and colour-bar bands."""
+    width, height = projected_extents(bounds, direction, up)
+    view_width = HEATMAP_WIDTH // 2
+    drawn = (view_width - 2 * SIDE_MARGIN) * height / max(width, 1e-300)
+    total = int(math.ceil(LABEL_BAND + BAR_BAND + drawn + 16))
+    return HEATMAP_WIDTH, max(HEATMAP_HEIGHTS[0], min(HEATMAP_HEIGHTS[1], total))
+
+
+def parallel_framing(bounds, direction, up, size):
+    """(focal point, parallel scale) that draw the box as large as fits
+    between the bands of a view of `size` pixels, centred in that room."""
+    view_width, view_height = size[0] // 2, size[1]
+    width, height = projected_extents(bounds, direction, up)
+    room_width = view_width - 2 * SIDE_MARGIN
+    room_height = view_height - LABEL_BAND - BAR_BAND
+    # The parallel scale is half the view's height in world units.
+    scale = 0.5 * view_height * max(width / room_width, height / room_height, 1e-300)
+    per_pixel = 2.0 * scale / view_height
+    # The room's centre lies (BAR_BAND - LABEL_BAND) / 2 pixels above the
+    # view's: the focal point (the view's centre) goes that far below the box's.
+    lift = 0.5 * (BAR_BAND - LABEL_BAND) * per_pixel
+    centre = [(bounds[2 * d] + bounds[2 * d + 1]) / 2.0 for d in range(3)]
+    return [c - lift * u for c, u in zip(centre, up)], scale
+
+
 def union_bounds(datasets):
     union = [math.inf, -math.inf] * 3
     for data in datasets:
@@ -95,13 +140,14 @@ class HeatmapRenderer:
 
     ARRAY = "RelativeErrorPercent"
 
-    def __init__(self, owner, name, color_range, spheres_label, scale_note, direction):
+    def __init__(self, owner, name, color_range, spheres_label, scale_note, direction, size):
         simple = self.simple = owner.simple
         self.owner = owner
         self.name = name
         self.spheres_label = spheres_label
         self.scale_note = scale_note
         self.direction = direction
+        self.size = size
         self.layout = owner.own_layout(simple.CreateLayout("DMAT study heatmaps"))
         self.left = owner.own_view(simple.CreateView("RenderView"))
         simple.AssignViewToLayout(view=self.left, layout=self.layout, hint=0)
@@ -163,8 +209,9 @@ class HeatmapRenderer:
         bar.WindowLocation = "Lower Center"
         bar.ScalarBarLength = 0.7
         bar.TitleColor = bar.LabelColor = [0.0, 0.0, 0.0]
-        bar.TitleFontSize = 11
-        bar.LabelFontSize = 10
+        bar.TitleFontSize = 20
+        bar.LabelFontSize = 18
+        bar.ScalarBarThickness = 28
         bar.RangeLabelFormat = "%-#.3f"
         bar.AddRangeLabels = 1
         shell = simple.Show(self.envelope, self.right)
@@ -174,7 +221,7 @@ class HeatmapRenderer:
         for text, view in ((self.label, self.left), (self.label_right, self.right)):
             shown = simple.Show(text, view)
             shown.WindowLocation = "Upper Left Corner"
-            shown.FontSize = 10
+            shown.FontSize = 18
             shown.Color = [0.0, 0.0, 0.0]
 
     def render_frame(self, surface_data, mesh_data, ref, frame, row, count, path):
@@ -199,29 +246,28 @@ class HeatmapRenderer:
         self.left.Update()
         self.right.Update()
         self.place_camera(surface_data.GetBounds())
-        simple.SaveScreenshot(path, self.layout, ImageResolution=list(HEATMAP_SIZE))
+        # The layout at the image's own size: no magnification, so the
+        # labels and the colour bar keep their pixel sizes (the bands).
+        self.layout.SetSize(*self.size)
+        simple.SaveScreenshot(path, self.layout, ImageResolution=list(self.size),
+                              FontScaling="Do not scale fonts")
 
     def place_camera(self, bounds):
-        if self.direction is None:
-            self.direction = view_direction(bounds)
+        """A parallel projection that fills the room between the label and
+        the colour bar with this frame's surface; the envelope's view gets
+        the same camera."""
         direction, up = self.direction
-        centre = [(bounds[2 * d] + bounds[2 * d + 1]) / 2.0 for d in range(3)]
-        view = self.left
-        view.CameraFocalPoint = centre
-        view.CameraPosition = [c + 10.0 * d for c, d in zip(centre, direction)]
-        view.CameraViewUp = up
-        view.CameraParallelProjection = 0
-        view.ResetCamera(False)
-        camera = view.GetActiveCamera()
-        camera.Dolly(0.9)  # a margin around the surface
-        # Room below the surface for the colour bar.
-        shift = 0.08 * camera.GetDistance()
-        position, focal = list(camera.GetPosition()), list(camera.GetFocalPoint())
-        camera.SetPosition(*[p - shift * u for p, u in zip(position, up)])
-        camera.SetFocalPoint(*[f - shift * u for f, u in zip(focal, up)])
-        for prop in ("CameraPosition", "CameraFocalPoint", "CameraViewUp", "CameraViewAngle"):
-            setattr(self.right, prop, getattr(view, prop))
-        self.right.CameraParallelScale = view.CameraParallelScale
+        focal, scale = parallel_framing(bounds, direction, up, self.size)
+        diagonal = math.sqrt(sum((bounds[2 * d + 1] - bounds[2 * d]) ** 2 for d in range(3)))
+        for view in (self.left, self.right):
+            view.CameraParallelProjection = 1
+            view.CameraFocalPoint = focal
+            view.CameraPosition = [f + 2.0 * max(diagonal, 1e-300) * d
+                                   for f, d in zip(focal, direction)]
+            view.CameraViewUp = up
+            view.CameraParallelScale = scale
+            # (no ResetCamera: it would undo the framing; the clipping range
+            # follows the data by itself)
 
 
 def render_heatmaps(owner, out, shown, refs, frames, results, count, name, spheres_label,
@@ -236,9 +282,11 @@ def render_heatmaps(owner, out, shown, refs, frames, results, count, name, spher
         "the diagonal (%s)" % (refs, frames, pct(color_range[0]), pct(color_range[1]), note))
     rendered = []
     try:
+        bounds = union_bounds(s for s, _ in shown.values())
+        direction = view_direction(bounds)
         renderer = HeatmapRenderer(owner, name, color_range, spheres_label,
                                    "; above %.3f %%: dark red" % pct(color_range[1]),
-                                   view_direction(union_bounds(s for s, _ in shown.values())))
+                                   direction, heatmap_size(bounds, *direction))
         for ref in refs:
             for frame in frames:
                 surface, mesh = shown[(ref, frame)]

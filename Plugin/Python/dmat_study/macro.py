@@ -66,8 +66,8 @@ def run_macro(out=None, show=True):
 
     source = active = simple.GetActiveSource()
     if source is None:
-        say("Deformable Medial Axis study: select the animated surface (e.g. the OBJ series "
-            "reader) in the Pipeline Browser first")
+        notify("Deformable Medial Axis study: select the animated surface (e.g. the OBJ series "
+               "reader) in the Pipeline Browser first", error=True)
         return None
     options = Options(jobs=1)
     name = next((n for (n, _), p in simple.GetSources().items() if p == source), None)
@@ -76,7 +76,8 @@ def run_macro(out=None, show=True):
         fit = source
         source = fit.Input
         if source is None:
-            say("Deformable Medial Axis study: the selected Deformable Medial Mesh has no input")
+            notify("Deformable Medial Axis study: the selected Deformable Medial Mesh has no "
+                   "input", error=True)
             return None
         medial_source = options_of_fit(fit, options)
         name = next((n for (n, _), p in simple.GetSources().items() if p == source), name)
@@ -86,11 +87,11 @@ def run_macro(out=None, show=True):
         out = os.environ.get("DMAT_STUDY_OUT") or os.path.join(
             os.path.expanduser("~"), "dmat-study", "%s-%s" % (name, time.strftime("%Y%m%d-%H%M%S")))
     options.out = out
-    say("Deformable Medial Axis study of %s: writing to %s" % (name, out))
+    notify("Deformable Medial Axis study of %s: writing to %s" % (name, out))
     try:
         result = run_study(options, source=source, source_name=name, medial_source=medial_source)
     except StudyError as e:
-        say("%s: error: %s" % (PROG, e))
+        notify("%s: error: %s" % (PROG, e), error=True)
         return None
     finally:
         try:
@@ -100,11 +101,29 @@ def run_macro(out=None, show=True):
     plot = os.path.join(result["out"], "reference_frames.png")
     if show and os.path.isfile(plot) and in_gui():
         try:
-            show_image(simple, plot)
+            show_image(simple, plot, "results in " + result["out"])
         except Exception as e:  # noqa: BLE001
             say("(could not show %s: %s)" % (plot, e))
-    say("Deformable Medial Axis study: results in %s" % result["out"])
+    notify("Deformable Medial Axis study: results in %s" % result["out"])
     return result
+
+
+def notify(message, error=False):
+    """Prints the message and, in the GUI, puts it in ParaView's Output
+    Messages window too (a macro's print goes only to the Python shell, which
+    a GUI user may never open); an error pops that window up."""
+    say(message)
+    if not in_gui():
+        return
+    try:
+        from vtkmodules.vtkCommonCore import vtkOutputWindow
+        window = vtkOutputWindow.GetInstance()
+        if error:
+            window.DisplayErrorText(message + "\n")
+        else:
+            window.DisplayText(message + "\n")
+    except Exception:  # noqa: BLE001  (the message is printed anyway)
+        pass
 
 
 def source_label(source):
@@ -136,8 +155,9 @@ def in_gui():
     return name.startswith("paraview") and not name.startswith(("pvpython", "pvbatch"))
 
 
-def show_image(simple, path):
-    """Opens a PNG in a new layout with a 2D render view (the GUI's result view)."""
+def show_image(simple, path, caption=None):
+    """Opens a PNG in a new layout with a 2D render view (the GUI's result
+    view), with `caption` (the output folder) written below the picture."""
     image = simple.PNGSeriesReader(FileNames=[path])
     simple.RenameSource(os.path.basename(path), image)
     layout = simple.CreateLayout("DMAT study: " + os.path.basename(os.path.dirname(path)))
@@ -154,5 +174,11 @@ def show_image(simple, path):
     bounds = image.GetDataInformation().GetBounds()
     view.ResetCamera(False)
     view.CameraParallelProjection = 1
-    view.CameraParallelScale = 0.52 * (bounds[3] - bounds[2])
+    view.CameraParallelScale = 0.56 * (bounds[3] - bounds[2])
+    if caption:
+        text = simple.Text(Text=caption)
+        simple.RenameSource("output folder", text)
+        label = simple.Show(text, view)
+        label.WindowLocation = "Lower Left Corner"
+        label.FontSize = 12
     simple.Render(view)
