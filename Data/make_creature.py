@@ -1,6 +1,7 @@
 #!/usr/bin/env pvpython
 """Writes Data/creature/: an animated, closed triangle mesh of a four-legged
-creature walking, made by this script alone (deterministic; pvpython's VTK and
+creature walking (or, with --motion curl, Data/creature-curl/: the same
+creature lying down, curling and squashed), made by this script alone (deterministic; pvpython's VTK and
 numpy, nothing else).
 
 Why: the bending tube is one tube; a fitter also has to follow a shape with
@@ -38,15 +39,21 @@ How:
    change visibly from frame to frame (about 2x).
    The gait fades in from the rest pose over the first sixth of the frames,
    so frame 0 is the rest mesh itself.
+4. The curl (--motion curl, 3000 vertices, 24 frames by default): from the
+   rest pose (frame 0) the creature folds its legs and lies down, turns its
+   chest, neck and head to one side and its tail to the other, and is
+   squashed to 0.6 of its height (widened by 1/sqrt(0.6) so that its volume
+   stays), all growing smoothly to the last frame: poses far apart and a
+   deformation no bone explains (vertices move up to 0.44 of the diagonal).
 
 Output: creature_000.vtp ... (vtkXMLPolyDataWriter: appended raw binary,
 zlib, Float32 points rounded to multiples of 2^-14, Int32 connectivity, the
 same triangles in every frame) and creature.pvd, the time series ParaView
 opens (time = frame index).
 
-Usage: pvpython make_creature.py [--out DIR] [--vertices N] [--frames F]
-                                 [--check | --check-only]
-(default DIR: creature beside this script). --check, after writing, reads the
+Usage: pvpython make_creature.py [--motion walk|curl] [--out DIR] [--vertices N]
+                                 [--frames F] [--check | --check-only]
+(default DIR: creature, or creature-curl for the curl, beside this script). --check, after writing, reads the
 sequence back and checks it: the same points count and triangles in every
 frame, closed and manifold (vtkFeatureEdges), one piece, Euler
 characteristic 2, positive triangle areas, no duplicate vertices, outward
@@ -73,6 +80,8 @@ from vtkmodules.vtkIOXML import vtkXMLPolyDataReader, vtkXMLPolyDataWriter
 
 DEFAULT_VERTICES = 4400   # with 36 frames: 2.9 MB (6000 vertices: 3.9 MB)
 DEFAULT_FRAMES = 36
+CURL_VERTICES = 3000      # with 24 frames: about 1.3 MB
+CURL_FRAMES = 24
 
 # ---------------------------------------------------------------------------
 # The creature: y up, x forward (head at +x), z to its left; 4.2 units from
@@ -645,6 +654,52 @@ def pose(frame, frames):
     return r, np.array([0.0, env * g["bob"] * math.sin(2.0 * ph), 0.0]), flex
 
 
+# The curl (--motion curl): the creature lies down, curls its neck and tail to
+# one side and is squashed to SQUASH of its height (its width growing so that
+# the volume stays), monotonically from the rest pose (frame 0) to the last
+# frame: poses far apart, with a deformation no bone explains, the hard case
+# of issue 14 (a consistent medial mesh against a per-frame one).
+CURL = {"thigh_h": 30.0, "shin_h": -85.0, "paw_h": 30.0,      # hind legs fold under
+        "thigh_f": 50.0, "shin_f": -60.0, "paw_f": 20.0,      # fore legs reach forward
+        "chest_yaw": 22.0, "neck_yaw": 40.0, "neck_pitch": -15.0, "head_yaw": 25.0,
+        "tail_yaw": -35.0, "tail_pitch": -8.0, "drop": 0.42}
+SQUASH = 0.6
+
+
+def curl_pose(frame, frames):
+    """Frame k of the curl, in the form of pose(): its amount t goes from 0
+    (rest) to 1 (curled and squashed) over the frames, smoothly."""
+    c = CURL
+    t = _smoothstep(0.0, max(frames - 1, 1), frame)
+    r = {"chest": [((0, 1, 0), t * c["chest_yaw"])],
+         "neck": [((0, 1, 0), t * c["neck_yaw"]), ((0, 0, 1), t * c["neck_pitch"])],
+         "head": [((0, 1, 0), t * c["head_yaw"])]}
+    flex = {}
+    for side in "lr":
+        for end in "hf":
+            r["thigh_" + side + end] = [((0, 0, 1), t * c["thigh_" + end])]
+            r["shin_" + side + end] = [((0, 0, 1), t * c["shin_" + end])]
+            r["paw_" + side + end] = [((0, 0, 1), t * c["paw_" + end])]
+            flex["thigh_" + side + end] = t
+    for i in range(3):
+        r["tail%d" % (i + 1)] = [((0, 1, 0), t * c["tail_yaw"]), ((0, 0, 1), t * c["tail_pitch"])]
+    return r, np.array([0.0, -t * c["drop"], 0.0]), flex
+
+
+def squashed(points, amount):
+    """The posed points squashed towards their lowest point to 1 - amount *
+    (1 - SQUASH) of their height, widened by the inverse square root about
+    their centre (volume kept): an affine map, so no new self-intersection."""
+    h = 1.0 - amount * (1.0 - SQUASH)
+    low = points[:, 1].min()
+    centre = points.mean(axis=0)
+    out = points.copy()
+    out[:, 1] = low + (points[:, 1] - low) * h
+    for axis in (0, 2):
+        out[:, axis] = centre[axis] + (points[:, axis] - centre[axis]) / math.sqrt(h)
+    return out
+
+
 def bone_transforms(rotations, offset):
     """(bones, 3, 3) rotations and (bones, 3) translations, rest coordinates
     to posed."""
@@ -664,14 +719,17 @@ def bone_transforms(rotations, offset):
     return R, t
 
 
-def posed(points, weights, bulges, frame, frames):
+def posed(points, weights, bulges, frame, frames, motion="walk"):
     """Frame k: the muscles' bulges added to the rest pose, then linear-blend
-    skinning."""
-    rotations, offset, flex = pose(frame, frames)
+    skinning (and, for the curl, the squash)."""
+    rotations, offset, flex = (pose if motion == "walk" else curl_pose)(frame, frames)
     R, t = bone_transforms(rotations, offset)
     points = points + sum(flex[name] * bump for name, bump in sorted(bulges.items()))
     A = (weights @ R.reshape(len(BONES), 9)).reshape(-1, 3, 3)
-    return np.einsum("nij,nj->ni", A, points) + weights @ t
+    skinned = np.einsum("nij,nj->ni", A, points) + weights @ t
+    if motion == "walk":
+        return skinned
+    return squashed(skinned, _smoothstep(0.0, max(frames - 1, 1), frame))
 
 
 # ---------------------------------------------------------------------------
@@ -706,17 +764,22 @@ def write_frame(path, points, cells):
         raise RuntimeError("could not write " + path)
 
 
-def write_pvd(path, frames):
+MOTIONS = {"walk": "a walking creature, made by Data/make_creature.py",
+           "curl": "a creature lying down, curling and squashed: the curl motion of "
+                   "Data/make_creature.py"}
+
+
+def write_pvd(path, frames, motion="walk"):
     with open(path, "w", newline="\n") as f:
         f.write('<?xml version="1.0"?>\n')
-        f.write("<!-- a walking creature, made by Data/make_creature.py -->\n")
+        f.write("<!-- %s -->\n" % MOTIONS[motion])
         f.write('<VTKFile type="Collection" version="1.0" byte_order="LittleEndian">\n  <Collection>\n')
         for k in range(frames):
             f.write('    <DataSet timestep="%d" part="0" file="%s"/>\n' % (k, frame_name(k)))
         f.write("  </Collection>\n</VTKFile>\n")
 
 
-def generate(out, vertices, frames):
+def generate(out, vertices, frames, motion="walk"):
     """Writes the sequence to out; returns (vertices, triangles)."""
     points, triangles = rest_mesh(vertices)
     weights = skin_weights(points, triangles)
@@ -727,8 +790,9 @@ def generate(out, vertices, frames):
         if old.startswith("creature_") and old.endswith(".vtp"):
             os.remove(os.path.join(out, old))
     for k in range(frames):
-        write_frame(os.path.join(out, frame_name(k)), posed(points, weights, bulges, k, frames), cells)
-    write_pvd(os.path.join(out, "creature.pvd"), frames)
+        write_frame(os.path.join(out, frame_name(k)),
+                    posed(points, weights, bulges, k, frames, motion), cells)
+    write_pvd(os.path.join(out, "creature.pvd"), frames, motion)
     return len(points), len(triangles)
 
 
@@ -910,19 +974,27 @@ def main():
     here = os.path.dirname(os.path.abspath(__file__))
     ap = argparse.ArgumentParser(description="Writes an animated closed triangle mesh of a walking "
                                  "four-legged creature (creature.pvd + creature_NNN.vtp).")
-    ap.add_argument("--out", default=os.path.join(here, "creature"), help="output folder (default: %(default)s)")
-    ap.add_argument("--vertices", type=int, default=DEFAULT_VERTICES,
-                    help="about this many vertices (default %(default)s)")
-    ap.add_argument("--frames", type=int, default=DEFAULT_FRAMES, help="frames (default %(default)s)")
+    ap.add_argument("--motion", choices=sorted(MOTIONS), default="walk",
+                    help="walk (Data/creature) or curl (Data/creature-curl); default %(default)s")
+    ap.add_argument("--out", help="output folder (default: creature or creature-curl beside "
+                    "this script)")
+    ap.add_argument("--vertices", type=int, help="about this many vertices (default %d for the "
+                    "walk, %d for the curl)" % (DEFAULT_VERTICES, CURL_VERTICES))
+    ap.add_argument("--frames", type=int, help="frames (default %d for the walk, %d for the curl)"
+                    % (DEFAULT_FRAMES, CURL_FRAMES))
     ap.add_argument("--check", action="store_true", help="check the sequence after writing it")
     ap.add_argument("--check-only", action="store_true", help="check the sequence in --out, write nothing")
     args = ap.parse_args()
+    walk = args.motion == "walk"
+    args.out = args.out or os.path.join(here, "creature" if walk else "creature-curl")
+    args.vertices = args.vertices or (DEFAULT_VERTICES if walk else CURL_VERTICES)
+    args.frames = args.frames or (DEFAULT_FRAMES if walk else CURL_FRAMES)
     if args.check_only:
         return 0 if check(args.out) else 1
     if not 1000 <= args.vertices <= 100000 or not 2 <= args.frames <= 1000:
         ap.error("--vertices must be in [1000, 100000] and --frames in [2, 1000]")
     t = time.time()
-    nv, nt = generate(args.out, args.vertices, args.frames)
+    nv, nt = generate(args.out, args.vertices, args.frames, args.motion)
     names = ["creature.pvd"] + [frame_name(k) for k in range(args.frames)]
     size = sum(os.path.getsize(os.path.join(args.out, f)) for f in names)
     print("wrote %d frames of %d vertices and %d triangles to %s (%.2f MB) in %.1f s"

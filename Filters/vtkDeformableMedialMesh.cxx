@@ -9,6 +9,7 @@
 #include "dmat/Cancellation.h"
 #include "dmat/MedialAxisTransform.h"
 #include "dmat/SequenceFitter.h"
+#include "dmat/Threads.h"
 
 #include <vtkAlgorithmOutput.h>
 #include <vtkCommunicator.h>
@@ -101,6 +102,7 @@ struct FitPasses
   vtkSmartPointer<vtkPolyData> requestedSurface;
   std::chrono::steady_clock::time_point start; ///< when the fit began
   bool timedOut = false;                       ///< FitTimeLimit passed
+  bool threadsNoted = false; ///< a clamped NumberOfThreads is warned of once a fit
 
   bool active() const { return !order.empty(); }
   bool surveying() const { return referenceFrame < 0; }
@@ -315,8 +317,12 @@ void vtkDeformableMedialMesh::BeginFit()
   in.passes = FitPasses{};
   in.passes.start = std::chrono::steady_clock::now();
   in.cache = FitCache{};
-  std::string error;
-  if (this->AutomaticReferenceFrame)
+  std::string error = dmat::threadCountError("NumberOfThreads", this->NumberOfThreads);
+  if (!error.empty())
+  {
+    // Reported below, before any pass.
+  }
+  else if (this->AutomaticReferenceFrame)
   {
     if (this->GetNumberOfInputConnections(1) > 0 || !this->ReferenceMedialMeshFileName.empty())
     {
@@ -691,6 +697,14 @@ int vtkDeformableMedialMesh::RequestData(
   vtkSmartPointer<vtkPolyData> surface;
   if (in.passes.active())
   {
+    // This pass's parallel loops only: ParaView's own OpenMP setting is
+    // restored when the pass returns.
+    const dmat::ScopedThreadCount threads(this->NumberOfThreads);
+    if (!in.passes.threadsNoted && !threads.choice().note.empty())
+    {
+      vtkWarningMacro(<< "NumberOfThreads: " << threads.choice().note);
+    }
+    in.passes.threadsNoted = true;
     switch (this->FitPass(inputVector))
     {
       case PassOutcome::NextPass:
@@ -848,6 +862,7 @@ void vtkDeformableMedialMesh::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "ConvergenceTolerance: " << this->ConvergenceTolerance << "\n"
      << indent << "OptimizeRadii: " << this->OptimizeRadii << "\n"
      << indent << "CorrespondenceRule: " << this->CorrespondenceRule << "\n"
+     << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n"
      << indent << "ReferenceMedialMeshFileName: " << this->ReferenceMedialMeshFileName << "\n"
      << indent << "ReferenceInUse: " << this->ReferenceInUse << "\n"
      << indent << "FitTimeLimit: " << this->FitTimeLimit << "\n"

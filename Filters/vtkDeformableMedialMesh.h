@@ -87,7 +87,7 @@ public:
   /// the medial axis transform when no ReferenceMedialMesh is given (200).
   vtkSetMacro(NumberOfSpheres, int);
   vtkGetMacro(NumberOfSpheres, int);
-  /// w of Eq. (8), > 0 (default 1).
+  /// w of Eq. (8), > 0 (default 0.1).
   vtkSetMacro(ARAPWeight, double);
   vtkGetMacro(ARAPWeight, double);
   /// Iteration cap of each stage (default 50).
@@ -103,6 +103,13 @@ public:
   /// 0: smallest E_d (the appendix, default); 1: smallest signed distance.
   vtkSetMacro(CorrespondenceRule, int);
   vtkGetMacro(CorrespondenceRule, int);
+  /// Threads of the fit's parallel loops: -1 (the default) OMP_NUM_THREADS,
+  /// or all cores where it is unset; 0 all cores; N at most N (never more
+  /// than the cores: a larger count is used as the cores, with a warning).
+  /// Set for the fit only (dmat::ScopedThreadCount); the results are the
+  /// same, bit for bit, for any count. Below -1: an error when the fit begins.
+  vtkSetMacro(NumberOfThreads, int);
+  vtkGetMacro(NumberOfThreads, int);
 
   /// How many times the whole sequence has been fitted (scrubbing the time
   /// does not refit).
@@ -167,6 +174,7 @@ private:
   double ConvergenceTolerance = 1e-6;
   bool OptimizeRadii = true;
   int CorrespondenceRule = 0;
+  int NumberOfThreads = -1; // dmat::kThreadsFromEnvironment
   std::string ReferenceMedialMeshFileName;
   std::string ReferenceInUse = "none yet (Apply fits)";
   double FitTimeLimit = 0.0;

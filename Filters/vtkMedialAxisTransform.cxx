@@ -7,6 +7,7 @@
 #include "dmat/MedialAxisTransform.h"
 #include "dmat/MedialMesh.h"
 #include "dmat/ReconstructionError.h"
+#include "dmat/Threads.h"
 #include "dmat/UnreferencedVertices.h"
 
 #include <vtkDoubleArray.h>
@@ -64,10 +65,23 @@ int vtkMedialAxisTransform::RequestData(
     output->Initialize();
     return 0;
   }
+  const std::string threadCount = dmat::threadCountError("NumberOfThreads", this->NumberOfThreads);
+  if (!threadCount.empty())
+  {
+    vtkErrorMacro(<< threadCount);
+    output->Initialize();
+    return 0;
+  }
   dmat::MedialAxisParameters parameters;
   parameters.targetSpheres = this->NumberOfSpheres;
   try
   {
+    // For this transform only: ParaView's own OpenMP setting comes back after.
+    const dmat::ScopedThreadCount threads(this->NumberOfThreads);
+    if (!threads.choice().note.empty())
+    {
+      vtkWarningMacro(<< "NumberOfThreads: " << threads.choice().note);
+    }
     const dmat::MedialAxisResult result = dmat::medialAxisTransform(
       surface, parameters, [this]() { return this->GetAbortExecute() != 0; },
       [this](double fraction) { this->UpdateProgress(fraction); });
@@ -118,4 +132,5 @@ void vtkMedialAxisTransform::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "NumberOfSpheres: " << this->NumberOfSpheres << "\n";
+  os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
 }

@@ -23,6 +23,12 @@ public:
   /// are reported by RequestData, as Deformable Medial Mesh does.
   vtkSetMacro(NumberOfSpheres, int);
   vtkGetMacro(NumberOfSpheres, int);
+  /// Threads of the transform's parallel loops: -1 (the default)
+  /// OMP_NUM_THREADS, or all cores where it is unset; 0 all cores; N at most
+  /// N (a count above the cores is used as the cores, with a warning). The
+  /// output is the same, bit for bit, for any count; below -1 is an error.
+  vtkSetMacro(NumberOfThreads, int);
+  vtkGetMacro(NumberOfThreads, int);
 
 protected:
   vtkMedialAxisTransform() = default;
@@ -37,6 +43,7 @@ private:
   void operator=(const vtkMedialAxisTransform&) = delete;
 
   int NumberOfSpheres = 200;
+  int NumberOfThreads = -1; // dmat::kThreadsFromEnvironment
 };
 
 #endif

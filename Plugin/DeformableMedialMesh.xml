@@ -194,9 +194,22 @@
           Seconds a fit may take, the medial axis transform included (in seconds); a fit over its limit stops
           with an error and empty outputs. 0 (the default): no limit. ParaView 5.11's stop button
           cannot abort a filter, so this is the way to bound a long fit there (horse-gallop's 48
-          frames take about 2 s).
+          frames of 8431 vertices take about 4 s with a given 200-sphere reference, about 2 s
+          more when the filter computes that reference).
         </Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="NumberOfThreads" label="Number Of Threads" command="SetNumberOfThreads"
+                         number_of_elements="1" default_values="-1" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="-1" />
+        <Documentation>
+          Threads of the fit (correspondences, errors, the medial axis transform of the reference)'s parallel loops (OpenMP). -1 (the default): the
+          OMP_NUM_THREADS environment variable, or all cores where it is unset; 0: all cores;
+          N: N threads. Never more than the cores: a larger count is used as the cores, with a
+          warning. The results are the same, bit for bit, for any count. Under MPI with several
+          ranks on one machine, set cores / ranks (or OMP_NUM_THREADS) so the ranks do not
+          compete for the cores.
+        </Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="TimestepValues" repeatable="1" information_only="1">
         <TimeStepsInformationHelper />
         <Documentation>The time steps of the medial mesh and the surface: the input's.</Documentation>
@@ -217,6 +230,7 @@
         <Property name="MaxIterations" />
         <Property name="ConvergenceTolerance" />
         <Property name="FitTimeLimit" />
+        <Property name="NumberOfThreads" />
       </PropertyGroup>
       <OutputPort name="Medial Mesh" index="0" id="port0" />
       <OutputPort name="Surface Error" index="1" id="port1" />

@@ -34,6 +34,18 @@
           uses are left out, with a warning.
         </Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="NumberOfThreads" label="Number Of Threads" command="SetNumberOfThreads"
+                         number_of_elements="1" default_values="-1" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="-1" />
+        <Documentation>
+          Threads of the transform's parallel loops (OpenMP). -1 (the default): the
+          OMP_NUM_THREADS environment variable, or all cores where it is unset; 0: all cores;
+          N: N threads. Never more than the cores: a larger count is used as the cores, with a
+          warning. The results are the same, bit for bit, for any count. Under MPI with several
+          ranks on one machine, set cores / ranks (or OMP_NUM_THREADS) so the ranks do not
+          compete for the cores.
+        </Documentation>
+      </IntVectorProperty>
       <Hints>
         <ShowInMenu category="Medial Axis" />
       </Hints>

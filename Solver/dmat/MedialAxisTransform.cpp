@@ -4,7 +4,7 @@
 #include "dmat/Footprint.h"
 #include "dmat/FrameFitter.h"
 #include "dmat/ReconstructionError.h"
-#include "dmat/SequenceFitter.h"
+#include "dmat/SurfaceValidation.h"
 #include "dmat/Timing.h"
 #include "dmat/UnreferencedVertices.h"
 #include "dmat/VoronoiMedialMesh.h"

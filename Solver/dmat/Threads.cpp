@@ -70,4 +70,28 @@ ThreadChoice applyThreadCount(int requested)
   return choice;
 #endif
 }
+
+std::string threadCountError(const std::string& what, int requested)
+{
+  if (requested >= 0 || requested == kThreadsFromEnvironment)
+  {
+    return "";
+  }
+  return what + " must be " + std::to_string(kThreadsFromEnvironment) +
+    " (OMP_NUM_THREADS, or all cores), 0 (all cores) or a positive count, got " +
+    std::to_string(requested);
+}
+
+ScopedThreadCount::ScopedThreadCount(int requested)
+  : previous_(defaultThreadCount())
+  , choice_(applyThreadCount(requested))
+{
+}
+
+ScopedThreadCount::~ScopedThreadCount()
+{
+#ifdef _OPENMP
+  omp_set_num_threads(previous_);
+#endif
+}
 } // namespace dmat

@@ -39,4 +39,28 @@ struct ThreadChoice
 /// kThreadsFromEnvironment the environment's OMP_NUM_THREADS clamped to the
 /// cores. Without OpenMP everything runs on one thread.
 ThreadChoice applyThreadCount(int requested);
+
+/// A request a front end takes from its user (an option, a filter property):
+/// kThreadsFromEnvironment, 0 (all cores) or positive; "" when it is one, else
+/// a sentence that names `what` ("NumberOfThreads must be -1 (...), got -5").
+std::string threadCountError(const std::string& what, int requested);
+
+/// applyThreadCount(requested) for one scope: the count this thread's
+/// parallel loops used before is restored when it ends. For a library inside
+/// another program (ParaView's filters), whose OpenMP setting is not ours to
+/// keep changed.
+class ScopedThreadCount
+{
+public:
+  explicit ScopedThreadCount(int requested);
+  ~ScopedThreadCount();
+  ScopedThreadCount(const ScopedThreadCount&) = delete;
+  ScopedThreadCount& operator=(const ScopedThreadCount&) = delete;
+
+  const ThreadChoice& choice() const { return choice_; }
+
+private:
+  int previous_;
+  ThreadChoice choice_;
+};
 } // namespace dmat

@@ -1,6 +1,6 @@
 """The README's Accuracy table (issue 14): the consistent fit against the
 per-frame baseline, on horse-gallop and cat-poses (when ../shared/data is
-there), Data/creature and Data/bending-tube. A benchmark, not a test: it
+there), Data/creature, Data/creature-curl and Data/bending-tube. A benchmark, not a test: it
 prints numbers and times.
 
 For each sequence and reference frame: `dmat-fit --spheres N` (this fit) and
@@ -9,7 +9,7 @@ fit), against the better per frame of `dmat-mat --spheres N` of that frame and,
 for the cat, Q-MAT's mesh of that pose (`dmat-mat --evaluate`). Every error is
 converted to the reference frame's bounding-box diagonal.
 
-    pvpython Testing/Benchmarks/accuracy_table.py [--spheres 200] [--only creature,tube]
+    pvpython Testing/Benchmarks/accuracy_table.py [--spheres 200] [--only creature,curl,tube]
 """
 import argparse
 import os
@@ -46,13 +46,14 @@ def diagonal(path):
                for a in range(3)) ** 0.5
 
 
-def creature_frames(folder):
-    """Data/creature as OBJ frames (dmat-fit and dmat-mat read OBJ)."""
+def creature_frames(data, folder):
+    """Data/<data> (creature or creature-curl) as OBJ frames (dmat-fit and
+    dmat-mat read OBJ)."""
     sys.path.insert(0, os.path.join(SOURCE, "Testing", "Filters"))
     import dmat_testing
 
     return dmat_testing.write_obj_frames(
-        os.path.join(SOURCE, "Data", "creature", "creature.pvd"), folder, "creature_%03d.obj")
+        os.path.join(SOURCE, "Data", data, "creature.pvd"), folder, "creature_%03d.obj")
 
 
 def fit(frames, reference, spheres, extra):
@@ -107,7 +108,7 @@ def report(name, label, errors, base, ref_diagonal, drops, seconds):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--spheres", type=int, default=200)
-    parser.add_argument("--only", default="horse,cat,creature,tube")
+    parser.add_argument("--only", default="horse,cat,creature,curl,tube")
     args = parser.parse_args()
     wanted = args.only.split(",")
     with tempfile.TemporaryDirectory(prefix="dmat_accuracy_") as scratch:
@@ -119,10 +120,11 @@ def main():
         if "cat" in wanted and os.path.isdir(cat):
             sequences.append(("cat-poses", numbered(cat), [0, "auto"],
                               os.path.join(SHARED, "medial", "cat-poses_qmat_n200")))
-        if "creature" in wanted:
-            os.makedirs(os.path.join(scratch, "creature"))
-            sequences.append(("creature", creature_frames(os.path.join(scratch, "creature")),
-                              [0], None))
+        for data in ("creature", "creature-curl"):
+            if data.replace("creature-", "") in wanted:
+                os.makedirs(os.path.join(scratch, data))
+                sequences.append((data, creature_frames(data, os.path.join(scratch, data)),
+                                  [0, "auto"] if data == "creature-curl" else [0], None))
         if "tube" in wanted:
             sequences.append(("bending-tube", numbered(os.path.join(SOURCE, "Data",
                                                                     "bending-tube")), [0], None))

@@ -44,6 +44,7 @@ dmat_add_pvpython_test(Filters.OBJSeriesReader test_obj_series_reader.py)
 dmat_add_pvpython_test(Filters.FilterInputs test_filter_inputs.py)
 dmat_add_pvpython_test(Filters.AutoReference test_auto_reference.py)
 dmat_add_pvpython_test(Filters.MPI test_mpi.py)
+dmat_add_pvpython_test(Filters.Threads test_threads.py)
 
 # The paraview GUI starts under xvfb with the plugin, runs a check script and
 # exits by itself (the script kills it after 90 s at most); skipped (77) when
@@ -101,5 +102,5 @@ foreach(dmat_study_test IN ITEMS Filters.Study Filters.StudyBadInput Filters.Stu
   endif()
 endforeach()
 
-# Data/creature is exactly what Data/make_creature.py writes.
+# Data/creature and Data/creature-curl are exactly what Data/make_creature.py writes.
 dmat_add_pvpython_test(Data.CreatureGenerator test_creature_data.py)

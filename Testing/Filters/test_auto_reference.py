@@ -1,5 +1,6 @@
 """`dmat-fit --reference-frame auto` against the full sweep of reference
-frames (issue 14, item 3): on Data/creature (36 frames) and, where
+frames (issue 14, item 3): on Data/creature (36 frames), Data/creature-curl
+(24 frames, poses far apart) and, where
 ../shared/data is present, cat-poses (9 poses), the automatic reference's
 sequence mean error lands within 10 % of the best reference frame's, each fit
 with its own 200-sphere medial mesh. Errors are compared in model units (each
@@ -92,6 +93,10 @@ def main():
             os.path.join(t.SOURCE_DIR, "Data", "creature", "creature.pvd"), folder)
         check_filter(os.path.join(t.SOURCE_DIR, "Data", "creature", "creature.pvd"), frames)
         check_sequence("creature", frames)
+    with tempfile.TemporaryDirectory(prefix="dmat_auto_reference_") as folder:
+        frames = t.write_obj_frames(
+            os.path.join(t.SOURCE_DIR, "Data", "creature-curl", "creature.pvd"), folder)
+        check_sequence("creature-curl", frames)
     cat = os.path.join(t.SHARED_DATA_DIR, "cat-poses")
     if not os.path.isdir(cat):
         print("cat-poses skipped: %s is absent (third-party data in ../shared/data)" % cat)

@@ -88,7 +88,45 @@ TEST(Threads, TheEnvironmentsCountIsClampedToTheCores)
   EXPECT_EQ(omp_get_max_threads(), 1);
   omp_set_num_threads(cores);
 }
+
+// A filter inside ParaView sets its count for its own work only: the count
+// before is back when the scope ends, and the clamp note is the same as
+// applyThreadCount's.
+TEST(Threads, AScopedCountIsUndoneWhenItsScopeEnds)
+{
+  const int cores = availableCores();
+  omp_set_num_threads(3);
+  {
+    ScopedThreadCount scoped(1);
+    EXPECT_EQ(scoped.choice().threads, 1);
+    EXPECT_EQ(omp_get_max_threads(), 1);
+  }
+  EXPECT_EQ(omp_get_max_threads(), 3);
+  {
+    ScopedThreadCount scoped(cores + 5);
+    EXPECT_EQ(scoped.choice().threads, cores);
+    EXPECT_TRUE(scoped.choice().clamped);
+    EXPECT_EQ(scoped.choice().note, std::to_string(cores + 5) +
+        " threads were asked for, more than the " + std::to_string(cores) + " cores: using " +
+        std::to_string(cores));
+    EXPECT_EQ(omp_get_max_threads(), cores);
+  }
+  EXPECT_EQ(omp_get_max_threads(), 3);
+  EXPECT_THROW(ScopedThreadCount(-2), std::invalid_argument);
+  EXPECT_EQ(omp_get_max_threads(), 3);
+  omp_set_num_threads(cores);
+}
 #endif
+
+TEST(Threads, ARequestOutsideItsRangeIsNamed)
+{
+  EXPECT_EQ(threadCountError("NumberOfThreads", kThreadsFromEnvironment), "");
+  EXPECT_EQ(threadCountError("NumberOfThreads", 0), "");
+  EXPECT_EQ(threadCountError("NumberOfThreads", 64), "");
+  EXPECT_EQ(threadCountError("NumberOfThreads", -2),
+    "NumberOfThreads must be -1 (OMP_NUM_THREADS, or all cores), 0 (all cores) or a positive "
+    "count, got -2");
+}
 
 // Results identical for 1, 2 and 3 threads: the fit and the medial axis
 // transform, compared bit for bit.
