@@ -12,6 +12,7 @@ set(classes
 vtk_module_add_module(DMAT::Filters
   FORCE_STATIC # built into the plugin library: one .so to load
   CLASSES ${classes}
-  SOURCES dmatVTKConversion.cxx dmatFrameSeries.cxx dmatSurfaceExtraction.cxx
-  PRIVATE_HEADERS dmatVTKConversion.h dmatFrameSeries.h dmatSurfaceExtraction.h)
+  SOURCES dmatVTKConversion.cxx dmatFrameSeries.cxx dmatFrameSurfaces.cxx dmatSurfaceExtraction.cxx
+  PRIVATE_HEADERS dmatVTKConversion.h dmatFrameSeries.h dmatFrameSurfaces.h
+    dmatSurfaceExtraction.h)
 vtk_module_link(DMAT::Filters PRIVATE dmat_solver)

@@ -1,5 +1,6 @@
 #include "vtkDeformableMedialMesh.h"
 
+#include "dmatFrameSurfaces.h"
 #include "dmatSurfaceExtraction.h"
 #include "dmatVTKConversion.h"
 #include "vtkMultiPassExecutive.h"
@@ -8,6 +9,7 @@
 #include "dmat/ReferenceFrameChoice.h"
 #include "dmat/Cancellation.h"
 #include "dmat/MedialAxisTransform.h"
+#include "dmat/Refinement.h"
 #include "dmat/SequenceFitter.h"
 #include "dmat/Threads.h"
 
@@ -32,6 +34,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <iterator>
 #include <filesystem>
 #include <functional>
@@ -83,6 +86,18 @@ bool requestedTime(vtkInformation* request, vtkInformationVector* outputVector, 
   return false;
 }
 
+/// The time of the data the input port holds now, if it has any.
+bool heldTime(vtkInformation* inInfo, double& t)
+{
+  vtkDataObject* data = inInfo ? inInfo->Get(vtkDataObject::DATA_OBJECT()) : nullptr;
+  if (!data || !data->GetInformation()->Has(vtkDataObject::DATA_TIME_STEP()))
+  {
+    return false;
+  }
+  t = data->GetInformation()->Get(vtkDataObject::DATA_TIME_STEP());
+  return true;
+}
+
 /// A fit in progress: one time step per pipeline pass, in `order` (the
 /// reference frame first). Empty `order`: no fit in progress.
 struct FitPasses
@@ -96,10 +111,11 @@ struct FitPasses
   std::vector<double> extents; ///< of the frames surveyed so far
   bool distributionChecked = false; ///< the one MPI reduction of a fit is done
   dmat::MedialMesh reference;
-  std::unique_ptr<dmat::SequenceFit> sequence;
-  /// The requested time step's surface, copied on its pass: output 1 when the
-  /// fit completes on another time step's pass.
-  vtkSmartPointer<vtkPolyData> requestedSurface;
+  std::unique_ptr<dmat::SequenceFit> sequence; ///< without a target
+  std::unique_ptr<dmat::RefinedSequence> refined; ///< with one, after the last pass
+  /// Each time step's surface, kept on its pass: output 1 of every time step
+  /// once the fit is complete.
+  dmat_vtk::FrameSurfaces surfaces;
   std::chrono::steady_clock::time_point start; ///< when the fit began
   bool timedOut = false;                       ///< FitTimeLimit passed
   bool threadsNoted = false; ///< a clamped NumberOfThreads is warned of once a fit
@@ -120,6 +136,9 @@ struct FitCache
   bool emptyPiece = false;
   dmat::MedialMesh reference;
   dmat::SequenceResult result;
+  /// Every time step's surface: scrubbing serves them without asking
+  /// upstream for the frame again.
+  dmat_vtk::FrameSurfaces surfaces;
   /// The 99th percentile of all frames' vertex errors, in % of the diagonal.
   double percentile99 = 0.0;
 };
@@ -186,6 +205,33 @@ struct vtkDeformableMedialMesh::Internals
 
 namespace
 {
+/// With a target, the share of the progress bar of the passes that only
+/// keep the time steps (the fit and refinement after them take the rest).
+constexpr double kKeepingShare = 0.1;
+
+/// The refinement properties' rule: targets finite and >= 0, the budget 0
+/// or a sphere count. Empty when valid, else the error.
+std::string refinementError(double targetError, double targetMeanError, int maximumSpheres)
+{
+  for (const auto& [name, value] : {std::pair<const char*, double>{"TargetError", targetError},
+         std::pair<const char*, double>{"TargetMeanError", targetMeanError}})
+  {
+    if (!std::isfinite(value) || value < 0.0)
+    {
+      char got[32];
+      std::snprintf(got, sizeof got, "%g", value);
+      return std::string(name) + " must be 0 (no refinement) or a positive fraction of the " +
+        "reference frame's bounding-box diagonal, got " + got;
+    }
+  }
+  if (maximumSpheres != 0 && !dmat::targetSpheresError(maximumSpheres).empty())
+  {
+    return "MaximumNumberOfSpheres must be 0 (twice the reference's spheres) or " +
+      dmat::targetSpheresError(maximumSpheres);
+  }
+  return {};
+}
+
 /// The ReferenceFrame policy, in one place: a 0-based time step of the
 /// input, never clamped. Empty when valid, else the error.
 std::string referenceFrameError(int referenceFrame, int frameCount)
@@ -289,12 +335,19 @@ int vtkDeformableMedialMesh::RequestUpdateExtent(
   {
     this->BeginFit();
   }
-  // During a fit the input is the pass's time step, else the requested one.
+  // During a fit the input is the pass's time step. After it every time step
+  // is served from the cache: the input is asked for the time it already
+  // holds (whichever that is: another consumer may have moved it), so that it
+  // does not execute again.
   vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
   if (!in.times.empty())
   {
-    const int frame = in.passes.active() ? in.passes.frame() : in.requestedIndex;
-    inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP(), in.times[frame]);
+    double held = 0.0;
+    if (in.passes.active() || !heldTime(inInfo, held))
+    {
+      held = in.times[in.passes.active() ? in.passes.frame() : in.requestedIndex];
+    }
+    inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP(), held);
   }
   // A temporal reference medial mesh is taken at the reference frame's time.
   vtkInformation* refInfo = inputVector[1]->GetInformationObject(0);
@@ -316,8 +369,13 @@ void vtkDeformableMedialMesh::BeginFit()
   this->SetAbortExecute(0);
   in.passes = FitPasses{};
   in.passes.start = std::chrono::steady_clock::now();
+  in.passes.surfaces.reset(in.frameCount());
   in.cache = FitCache{};
   std::string error = dmat::threadCountError("NumberOfThreads", this->NumberOfThreads);
+  if (error.empty())
+  {
+    error = refinementError(this->TargetError, this->TargetMeanError, this->MaximumNumberOfSpheres);
+  }
   if (!error.empty())
   {
     // Reported below, before any pass.
@@ -538,30 +596,19 @@ vtkDeformableMedialMesh::PassOutcome vtkDeformableMedialMesh::FitPass(
         this->ReferenceInUse += "; time step " + std::to_string(passes.referenceFrame) +
           " chosen automatically, the most extended pose";
       }
-      if (this->CorrespondenceRule != 0 && this->CorrespondenceRule != 1)
+      const dmat::FitParameters parameters = this->SolverParameters();
+      if (!this->Refines())
       {
-        throw std::invalid_argument(
-          "CorrespondenceRule must be 0 (squared distance) or 1 (signed distance)");
-      }
-      dmat::FitParameters parameters;
-      parameters.arapWeight = this->ARAPWeight;
-      parameters.maxIterations = this->MaxIterations;
-      parameters.tolerance = this->ConvergenceTolerance;
-      parameters.optimizeRadii = this->OptimizeRadii;
-      parameters.correspondenceRule = this->CorrespondenceRule == 0
-        ? dmat::CorrespondenceRule::SquaredDistance
-        : dmat::CorrespondenceRule::SignedDistance;
-      passes.sequence = std::make_unique<dmat::SequenceFit>(
-        passes.reference, surface, passes.referenceFrame, in.frameCount(), parameters);
-      const int unreferenced = passes.sequence->result().unreferencedVertices;
-      if (unreferenced > 0)
-      {
-        vtkWarningMacro(<< unreferenced << " of the input's " << surface.vertices.size()
-                        << " points are in no triangle: they are not fitted and not in the "
-                           "bounding box the errors are relative to (their errors are NaN).");
+        passes.sequence = std::make_unique<dmat::SequenceFit>(
+          passes.reference, surface, passes.referenceFrame, in.frameCount(), parameters);
+        this->WarnOfUnreferencedPoints(
+          passes.sequence->result().unreferencedVertices, surface.vertices.size());
       }
     }
-    passes.sequence->fitFrame(frame, surface, cancelled);
+    if (passes.sequence)
+    {
+      passes.sequence->fitFrame(frame, surface, cancelled);
+    }
   }
   catch (const dmat::FitCancelled&)
   {
@@ -580,14 +627,100 @@ vtkDeformableMedialMesh::PassOutcome vtkDeformableMedialMesh::FitPass(
     this->EndFitWithError(e.what());
     return PassOutcome::Failed;
   }
-  if (frame == in.requestedIndex)
-  {
-    passes.requestedSurface = vtkSmartPointer<vtkPolyData>::New();
-    passes.requestedSurface->DeepCopy(input);
-  }
+  passes.surfaces.keep(frame, input);
   ++passes.next;
-  this->UpdateProgress(static_cast<double>(passes.next) / in.frameCount());
-  return passes.next < passes.order.size() ? PassOutcome::NextPass : PassOutcome::Completed;
+  this->UpdateProgress((this->Refines() ? kKeepingShare : 1.0) *
+    static_cast<double>(passes.next) / in.frameCount());
+  if (passes.next < passes.order.size())
+  {
+    return PassOutcome::NextPass;
+  }
+  return this->Refines() ? this->FitToTarget() : PassOutcome::Completed;
+}
+
+vtkDeformableMedialMesh::PassOutcome vtkDeformableMedialMesh::FitToTarget()
+{
+  Internals& in = *this->Internal;
+  FitPasses& passes = in.passes;
+  dmat::RefinementTarget target;
+  target.maxError = this->TargetError;
+  target.meanError = this->TargetMeanError;
+  target.maxSpheres = this->MaximumNumberOfSpheres;
+  dmat::FrameSource frames;
+  frames.frameCount = in.frameCount();
+  frames.load = [&passes](int k) {
+    dmat::TriangleSurface surface;
+    std::string error;
+    if (!dmat_vtk::toTriangleSurface(passes.surfaces.surface(k).Get(), surface, error))
+    {
+      throw std::runtime_error("Input time step " + std::to_string(k) + ": " + error);
+    }
+    return surface;
+  };
+  dmat::SequenceCallbacks callbacks;
+  callbacks.cancelled = [this]() { return this->FitCancelled(); };
+  callbacks.progress = [this](double fraction, const std::string&) {
+    this->UpdateProgress(kKeepingShare + (1.0 - kKeepingShare) * fraction);
+  };
+  try
+  {
+    passes.refined = std::make_unique<dmat::RefinedSequence>(dmat::fitSequenceToTarget(
+      frames, passes.reference, passes.referenceFrame, this->SolverParameters(), target, callbacks));
+  }
+  catch (const dmat::FitCancelled&)
+  {
+    if (!passes.timedOut)
+    {
+      return PassOutcome::Aborted;
+    }
+    this->EndFitWithError("The fit stopped at its Fit Time Limit of " +
+      std::to_string(this->FitTimeLimit) +
+      " s while refining towards its target; raise the limit (0: none).");
+    return PassOutcome::Failed;
+  }
+  catch (const std::exception& e)
+  {
+    this->EndFitWithError(e.what());
+    return PassOutcome::Failed;
+  }
+  const dmat::RefinedSequence& refined = *passes.refined;
+  this->WarnOfUnreferencedPoints(
+    refined.fit.unreferencedVertices, refined.fit.correspondences.size());
+  this->ReferenceInUse += "; refined to " + std::to_string(refined.reference.sphereCount()) +
+    " spheres: " + refined.message;
+  if (!refined.targetMet)
+  {
+    vtkWarningMacro(<< "The refinement stopped short of its target: " << refined.message);
+  }
+  return PassOutcome::Completed;
+}
+
+dmat::FitParameters vtkDeformableMedialMesh::SolverParameters() const
+{
+  if (this->CorrespondenceRule != 0 && this->CorrespondenceRule != 1)
+  {
+    throw std::invalid_argument(
+      "CorrespondenceRule must be 0 (squared distance) or 1 (signed distance)");
+  }
+  dmat::FitParameters parameters;
+  parameters.arapWeight = this->ARAPWeight;
+  parameters.maxIterations = this->MaxIterations;
+  parameters.tolerance = this->ConvergenceTolerance;
+  parameters.optimizeRadii = this->OptimizeRadii;
+  parameters.correspondenceRule = this->CorrespondenceRule == 0
+    ? dmat::CorrespondenceRule::SquaredDistance
+    : dmat::CorrespondenceRule::SignedDistance;
+  return parameters;
+}
+
+void vtkDeformableMedialMesh::WarnOfUnreferencedPoints(int unreferenced, std::size_t points)
+{
+  if (unreferenced > 0)
+  {
+    vtkWarningMacro(<< unreferenced << " of the input's " << points
+                    << " points are in no triangle: they are not fitted and not in the "
+                       "bounding box the errors are relative to (their errors are NaN).");
+  }
 }
 
 vtkDeformableMedialMesh::PassOutcome vtkDeformableMedialMesh::SurveyPass(
@@ -636,8 +769,17 @@ void vtkDeformableMedialMesh::CompleteFit()
   Internals& in = *this->Internal;
   in.cache = FitCache{};
   in.cache.valid = true;
-  in.cache.reference = std::move(in.passes.reference);
-  in.cache.result = in.passes.sequence->takeResult();
+  if (in.passes.refined)
+  {
+    in.cache.reference = std::move(in.passes.refined->reference);
+    in.cache.result = std::move(in.passes.refined->fit);
+  }
+  else
+  {
+    in.cache.reference = std::move(in.passes.reference);
+    in.cache.result = in.passes.sequence->takeResult();
+  }
+  in.cache.surfaces = std::move(in.passes.surfaces);
   in.cache.percentile99 = 100.0 * sequencePercentile99(in.cache.result);
   in.passes = FitPasses{};
   ++this->FitCount;
@@ -692,9 +834,6 @@ int vtkDeformableMedialMesh::RequestData(
   vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   Internals& in = *this->Internal;
-  // Output 1's surface: the input's (the requested time step) when serving
-  // the cache; the requested time step's copy when a fit completes.
-  vtkSmartPointer<vtkPolyData> surface;
   if (in.passes.active())
   {
     // This pass's parallel loops only: ParaView's own OpenMP setting is
@@ -715,7 +854,6 @@ int vtkDeformableMedialMesh::RequestData(
       case PassOutcome::Failed:
         break;
       case PassOutcome::Completed:
-        surface = in.passes.requestedSurface;
         this->CompleteFit();
         break;
     }
@@ -738,15 +876,12 @@ int vtkDeformableMedialMesh::RequestData(
     vtkTable::GetData(outputVector, 2)->Initialize();
     return 1;
   }
+  vtkSmartPointer<vtkPolyData> surface = in.cache.surfaces.surface(in.requestedIndex);
   if (!surface)
   {
-    std::string error;
-    surface = inputSurface(inputVector[0], error);
-    if (!surface)
-    {
-      vtkErrorMacro(<< "Input time step " << in.requestedIndex << ": " << error);
-      return 1;
-    }
+    // Every fit pass keeps its surface; not reached unless that breaks.
+    vtkErrorMacro(<< "Time step " << in.requestedIndex << " has no kept surface; refit.");
+    return 0;
   }
   this->FillMedialMeshOutput(vtkPolyData::GetData(outputVector, 0));
   this->FillSurfaceOutput(vtkPolyData::GetData(outputVector, 1), surface);

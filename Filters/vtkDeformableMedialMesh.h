@@ -29,7 +29,10 @@
 // The first update fits the whole sequence once, one time step per pipeline
 // pass (CONTINUE_EXECUTING), reference frame first, then forwards, then
 // backwards, with progress and Abort. Later updates at other times serve the
-// cached fit; a change of a property or of anything upstream refits. After
+// cached fit, with each time step's surface as the fit saw it
+// (dmatFrameSurfaces.h): the input is asked for the time it already holds and
+// does not execute again; a change of a property or of anything upstream
+// refits. After
 // an abort the outputs stay empty for the rest of that update; the next
 // update (at any time) fits again (vtkMultiPassExecutive). ParaView 5.11's
 // GUI cannot abort a filter (its stop button is never enabled), so
@@ -40,12 +43,14 @@
 
 #include <vtkPolyDataAlgorithm.h>
 
+#include <cstddef>
 #include <memory>
 #include <string>
 
 class vtkTable;
 namespace dmat
 {
+struct FitParameters;
 struct TriangleSurface;
 }
 
@@ -103,6 +108,20 @@ public:
   /// 0: smallest E_d (the appendix, default); 1: smallest signed distance.
   vtkSetMacro(CorrespondenceRule, int);
   vtkGetMacro(CorrespondenceRule, int);
+  /// Error-targeted refinement with one connectivity (dmat/Refinement.h,
+  /// dmat-fit --target-error): after the fit, spheres are added to the one
+  /// medial mesh where a frame's max error is above TargetError (a fraction
+  /// of the reference frame's bounding-box diagonal) or its mean above
+  /// TargetMeanError, and the sequence is refitted, until every frame meets
+  /// them or the mesh has MaximumNumberOfSpheres (0: twice the reference's).
+  /// 0, the default of both targets: no refinement. Negative or non-finite
+  /// values are an error when the fit begins.
+  vtkSetMacro(TargetError, double);
+  vtkGetMacro(TargetError, double);
+  vtkSetMacro(TargetMeanError, double);
+  vtkGetMacro(TargetMeanError, double);
+  vtkSetMacro(MaximumNumberOfSpheres, int);
+  vtkGetMacro(MaximumNumberOfSpheres, int);
   /// Threads of the fit's parallel loops: -1 (the default) OMP_NUM_THREADS,
   /// or all cores where it is unset; 0 all cores; N at most N (never more
   /// than the cores: a larger count is used as the cores, with a warning).
@@ -148,6 +167,15 @@ private:
   PassOutcome FitPass(vtkInformationVector** inputVector);
   /// AutomaticReferenceFrame's pass over one time step (before the fit's).
   PassOutcome SurveyPass(const dmat::TriangleSurface& surface);
+  /// With a target (TargetError, TargetMeanError) the passes only keep the
+  /// time steps; after the last one this fits them all and refines.
+  PassOutcome FitToTarget();
+  bool Refines() const { return this->TargetError > 0.0 || this->TargetMeanError > 0.0; }
+  /// The solver's parameters from the properties; throws
+  /// std::invalid_argument for a CorrespondenceRule that is neither 0 nor 1.
+  dmat::FitParameters SolverParameters() const;
+  /// Warns of the input's points in no triangle, which the fit leaves out.
+  void WarnOfUnreferencedPoints(int unreferenced, std::size_t points);
   void CompleteFit();
   int AbortFit(vtkInformation* request);
   /// Ends the fit in progress with `message` as its error; RequestData
@@ -175,6 +203,9 @@ private:
   bool OptimizeRadii = true;
   int CorrespondenceRule = 0;
   int NumberOfThreads = -1; // dmat::kThreadsFromEnvironment
+  double TargetError = 0.0;
+  double TargetMeanError = 0.0;
+  int MaximumNumberOfSpheres = 0;
   std::string ReferenceMedialMeshFileName;
   std::string ReferenceInUse = "none yet (Apply fits)";
   double FitTimeLimit = 0.0;

@@ -187,14 +187,48 @@
           envelope there (lower mean error on horse-gallop, but more radii at their bound).
         </Documentation>
       </IntVectorProperty>
+      <DoubleVectorProperty name="TargetError" label="Target Error" command="SetTargetError"
+                            number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" />
+        <Documentation>
+          Error-targeted refinement (dmat-fit --target-error): after the fit, where a frame's max
+          error is above this (a fraction of the reference frame's bounding-box diagonal, e.g.
+          0.01 for 1 %), spheres are added to the one medial mesh (an edge of the primitive
+          that carries the error is split, in the reference frame, so every frame gets the same
+          new sphere) and the sequence is refitted, until every frame meets the target or the
+          mesh has Maximum Number Of Spheres. 0 (the default): no refinement. Reference In Use
+          then says how many spheres the refined mesh has and whether the target was met (a
+          warning when it was not). A refining fit holds every time step and refits them all
+          after each refinement, so it takes several fits' time.
+        </Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="TargetMeanError" label="Target Mean Error"
+                            command="SetTargetMeanError" number_of_elements="1" default_values="0"
+                            panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" />
+        <Documentation>
+          The same target on every frame's mean error (dmat-fit --target-mean); 0 (the
+          default): none. With Target Error too, both must be met.
+        </Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="MaximumNumberOfSpheres" label="Maximum Number Of Spheres"
+                         command="SetMaximumNumberOfSpheres" number_of_elements="1"
+                         default_values="0">
+        <IntRangeDomain name="range" min="0" />
+        <Documentation>
+          The sphere budget of the refinement (dmat-fit --max-spheres): it stops there, with a
+          warning, when a frame still misses the target. 0 (the default): twice the reference
+          medial mesh's spheres; else 2 to 100000.
+        </Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="FitTimeLimit" label="Fit Time Limit" command="SetFitTimeLimit"
                             number_of_elements="1" default_values="0" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0" />
         <Documentation>
-          Seconds a fit may take, the medial axis transform included (in seconds); a fit over its limit stops
+          Seconds a fit may take, the medial axis transform included; a fit over its limit stops
           with an error and empty outputs. 0 (the default): no limit. ParaView 5.11's stop button
           cannot abort a filter, so this is the way to bound a long fit there (horse-gallop's 48
-          frames of 8431 vertices take about 4 s with a given 200-sphere reference, about 2 s
+          frames of 8431 vertices take 3 to 4.5 s on 2 cores with a given 200-sphere reference, about 2 s
           more when the filter computes that reference).
         </Documentation>
       </DoubleVectorProperty>
@@ -214,8 +248,6 @@
         <TimeStepsInformationHelper />
         <Documentation>The time steps of the medial mesh and the surface: the input's.</Documentation>
       </DoubleVectorProperty>
-      <!-- Room in each group for what the solver will offer (e.g. a target error,
-           a maximum sphere count). -->
       <PropertyGroup label="Reference">
         <Property name="ReferenceMedialMeshFileName" />
         <Property name="ReferenceInUse" />
@@ -231,6 +263,11 @@
         <Property name="ConvergenceTolerance" />
         <Property name="FitTimeLimit" />
         <Property name="NumberOfThreads" />
+      </PropertyGroup>
+      <PropertyGroup label="Refinement">
+        <Property name="TargetError" />
+        <Property name="TargetMeanError" />
+        <Property name="MaximumNumberOfSpheres" />
       </PropertyGroup>
       <OutputPort name="Medial Mesh" index="0" id="port0" />
       <OutputPort name="Surface Error" index="1" id="port1" />

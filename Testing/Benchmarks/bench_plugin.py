@@ -1,31 +1,43 @@
 """pvbatch benchmark of the plugin end to end (not a test).
 
   PV_PLUGIN_PATH=build/lib/paraview-plugins pvbatch Testing/Benchmarks/bench_plugin.py \
-      [FRAMES_DIR] [REFERENCE.ma] [REPEATS]
+      [FRAMES_DIR] [REFERENCE.ma] [REPEATS] [--loop-levels L] [--frames K]
 
 Opens the OBJ frames (default ../shared/data/horse-gallop) with OpenDataFile,
 fits them with the reference medial mesh (default the 200-sphere Q-MAT mesh),
 fetches all three outputs at every time step, and prints: the time of the
 first update (reading every frame + the fit), the median time to serve one
 scrubbed time step afterwards (all three outputs fetched), and dmat-fit's own
-total on the same input for the ratio.
+total on the same input for the ratio. --loop-levels L first Loop-subdivides
+the first K frames (--frames, default all) L times into a temporary folder
+(horse-gallop: 8431 vertices, L = 2: 134.8k, the dense case of issue 12).
 """
+import argparse
 import os
 import re
+import shutil
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 
+import numpy as np
 from paraview.simple import *  # noqa: F401,F403
 from paraview import servermanager as sm
 
 here = os.path.dirname(os.path.abspath(__file__))
 root = os.path.abspath(os.path.join(here, "..", ".."))
-frames_dir = sys.argv[1] if len(sys.argv) > 1 else os.path.join(root, "..", "shared", "data", "horse-gallop")
-medial = sys.argv[2] if len(sys.argv) > 2 else os.path.join(root, "..", "shared", "data", "medial",
-                                                             "horse-gallop_0001_qmat_n200.ma")
-repeats = int(sys.argv[3]) if len(sys.argv) > 3 else 3
+parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+parser.add_argument("frames_dir", nargs="?",
+                    default=os.path.join(root, "..", "shared", "data", "horse-gallop"))
+parser.add_argument("medial", nargs="?", default=os.path.join(
+    root, "..", "shared", "data", "medial", "horse-gallop_0001_qmat_n200.ma"))
+parser.add_argument("repeats", nargs="?", type=int, default=3)
+parser.add_argument("--loop-levels", type=int, default=0)
+parser.add_argument("--frames", type=int, default=0, help="the first K frames (0: all)")
+args = parser.parse_args()
+frames_dir, medial, repeats = args.frames_dir, args.medial, args.repeats
 if not os.path.isdir(frames_dir) or not os.path.isfile(medial):
     sys.exit("bench_plugin: %s or %s is missing (the third-party data in ../shared/data)"
              % (frames_dir, medial))
@@ -36,11 +48,44 @@ if not hasattr(sys.modules[__name__], "DeformableMedialMesh"):
     if not os.path.isfile(plugin):
         sys.exit("bench_plugin: the plugin is not loaded and %s is missing: build first" % plugin)
     LoadPlugin(plugin, ns=globals())
+
+
+def subdivided(frames, levels, folder):
+    """Each frame Loop-subdivided `levels` times (the same connectivity in
+    every frame: the subdivision depends on the triangles only), as OBJ."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    from vtkmodules.vtkFiltersModeling import vtkLoopSubdivisionFilter
+    from vtkmodules.vtkIOGeometry import vtkOBJReader
+
+    out = []
+    for k, path in enumerate(frames):
+        r = vtkOBJReader()
+        r.SetFileName(path)
+        loop = vtkLoopSubdivisionFilter()
+        loop.SetInputConnection(r.GetOutputPort())
+        loop.SetNumberOfSubdivisions(levels)
+        loop.Update()
+        data = loop.GetOutput()
+        points = vtk_to_numpy(data.GetPoints().GetData()).astype(np.float64)
+        faces = vtk_to_numpy(data.GetPolys().GetConnectivityArray()).reshape(-1, 3) + 1
+        name = os.path.join(folder, "dense_%04d.obj" % k)
+        with open(name, "w") as f:
+            np.savetxt(f, points, fmt="v %.9g %.9g %.9g")
+            np.savetxt(f, faces, fmt="f %d %d %d")
+        out.append(name)
+    return out
+
+
 names = [n for n in os.listdir(frames_dir) if n.endswith(".obj")]
 frames = [os.path.join(frames_dir, n) for n in
           sorted(names, key=lambda n: (int("".join(re.findall(r"\d", n)) or -1), n))]
+frames = frames[:args.frames] if args.frames > 0 else frames
+scratch = None
+if args.loop_levels > 0:
+    scratch = tempfile.mkdtemp(prefix="dmat_bench_dense_")
+    frames = subdivided(frames, args.loop_levels, scratch)
 
-first, scrub = [], []
+first, scrub, serve = [], [], []
 for r in range(repeats):
     start = time.perf_counter()
     reader = OpenDataFile(frames)
@@ -48,15 +93,17 @@ for r in range(repeats):
     fit = DeformableMedialMesh(Input=reader, ReferenceMedialMesh=ma)
     steps = list(reader.TimestepValues)
     fit.UpdatePipeline(steps[0])
-    for port in range(3):
-        sm.Fetch(fit, idx=port)
+    outputs = [sm.Fetch(fit, idx=port) for port in range(3)]
+    vertices = outputs[1].GetNumberOfPoints()
     first.append(time.perf_counter() - start)
     for t in steps[1:]:
         s = time.perf_counter()
         fit.UpdatePipeline(t)
+        updated = time.perf_counter()
         for port in range(3):
             sm.Fetch(fit, idx=port)
         scrub.append(time.perf_counter() - s)
+        serve.append(updated - s)
     assert sm.Fetch(fit, idx=0).GetFieldData().GetArray("FitCount").GetValue(0) == 1
     for proxy in (fit, ma, reader):
         Delete(proxy)
@@ -68,10 +115,14 @@ for r in range(repeats):
                          check=True, capture_output=True, text=True).stdout
     solver.append(float(re.search(r"time_total_s (\S+)", out).group(1)))
 
-print("frames %d, repeats %d" % (len(frames), repeats))
+if scratch:
+    shutil.rmtree(scratch, True)
+print("frames %d, vertices %d, repeats %d" % (len(frames), vertices, repeats))
 print("plugin_first_update_s %.3f   (open + read every frame + fit + fetch 3 outputs; median)"
       % statistics.median(first))
 print("plugin_scrub_step_median_s %.4f   (UpdatePipeline + fetch 3 outputs, %d steps)"
       % (statistics.median(scrub), len(scrub)))
+print("plugin_scrub_update_median_s %.4f   (UpdatePipeline of the 3 outputs alone: what the "
+      "pipeline costs a view)" % statistics.median(serve))
 print("dmat_fit_total_s %.3f   (read + fit + errors; median)" % statistics.median(solver))
 print("ratio_plugin_to_dmat_fit %.2f" % (statistics.median(first) / statistics.median(solver)))

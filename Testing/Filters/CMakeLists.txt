@@ -45,6 +45,7 @@ dmat_add_pvpython_test(Filters.FilterInputs test_filter_inputs.py)
 dmat_add_pvpython_test(Filters.AutoReference test_auto_reference.py)
 dmat_add_pvpython_test(Filters.MPI test_mpi.py)
 dmat_add_pvpython_test(Filters.Threads test_threads.py)
+dmat_add_pvpython_test(Filters.Refinement test_refinement_filter.py)
 
 # The paraview GUI starts under xvfb with the plugin, runs a check script and
 # exits by itself (the script kills it after 90 s at most); skipped (77) when

@@ -2,7 +2,8 @@
 OpenDataFile, DeformableMedialMesh's three outputs checked against dmat-fit
 (the solver's own command) frame by frame (Stage2Dropped too: none with the
 tube's 3 spheres, some with 200 spheres on it), time steps, the cached fit
-(scrubbing does not refit, a property change does), and SaveData to .ma.
+(scrubbing does not refit, a property change does, and the reader does
+not read a fitted frame again), and SaveData to .ma.
 Runs on Data/bending-tube, then on ../shared/data/horse-gallop when present."""
 import csv
 import os
@@ -14,6 +15,8 @@ from paraview.simple import *  # noqa: F401,F403  (the plugin comes through PV_P
 from paraview import servermanager as sm
 
 import dmat_testing as t
+
+VTK_FLOAT, VTK_DOUBLE = 10, 11
 
 
 def read_ma(path):
@@ -221,7 +224,74 @@ def check_downstream_of_the_surface_port():
         Delete(proxy)
 
 
+def obj_points(path):
+    with open(path) as f:
+        return [tuple(float(x) for x in l.split()[1:4]) for l in f if l.startswith("v ")]
+
+
+def vtp_points(path):
+    from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
+
+    r = vtkXMLPolyDataReader()
+    r.SetFileName(path)
+    r.Update()
+    data = r.GetOutput()
+    return [data.GetPoint(i) for i in range(data.GetNumberOfPoints())]
+
+
+def check_scrubbing_reads_nothing(name, reader, frame_points, point_type, **fit_properties):
+    """After the fit every time step is served from the filter's cache: the
+    reader does not execute again, whatever time it holds (another view may
+    have moved it), and Surface Error carries that frame's own points."""
+    print("== scrubbing %s reads no frame again" % name)
+    steps = list(reader.TimestepValues)
+    fit = DeformableMedialMesh(Input=reader, **fit_properties)
+    runs = []
+    reader.GetClientSideObject().AddObserver("EndEvent", lambda *a: runs.append(1))
+    fit.UpdatePipeline(steps[0])
+    assert len(runs) >= len(steps), (len(runs), len(steps))
+    del runs[:]
+    order = list(range(len(steps)))[::-1] + [len(steps) // 2, 0]
+    for k in order:
+        fit.UpdatePipeline(steps[k])
+        surface = sm.Fetch(fit, idx=1)
+        want = frame_points(k)
+        assert surface.GetNumberOfPoints() == len(want), (k, surface.GetNumberOfPoints())
+        # Bit for bit: the frame's own points, in the reader's precision.
+        assert surface.GetPoints().GetDataType() == point_type, surface.GetPoints().GetDataType()
+        for i in range(len(want)):
+            assert surface.GetPoint(i) == want[i], (k, i, surface.GetPoint(i), want[i])
+        assert surface.GetInformation().Get(surface.DATA_TIME_STEP()) == steps[k]
+        assert surface.GetFieldData().GetArray("FitCount").GetValue(0) == 1
+    assert not runs, "the reader executed %d times while %d fitted steps were served" % (
+        len(runs), len(order))
+    # The reader moved by someone else (its own view): the filter takes the
+    # time it holds; one read, the reader's own.
+    reader.UpdatePipeline(steps[3])
+    assert len(runs) == 1, len(runs)
+    fit.UpdatePipeline(steps[-2])
+    surface = sm.Fetch(fit, idx=1)
+    assert surface.GetPoint(5) == frame_points(len(steps) - 2)[5]
+    assert len(runs) == 1, "the filter made the reader execute: %d runs" % len(runs)
+    print("   %d time steps served, %d frames read again by the filter" % (len(order), len(runs) - 1))
+    Delete(fit)
+
+
 def main():
+    frames = t.tube_frames()
+    reader, ma = OpenDataFile(frames), OpenDataFile(t.tube_reference())
+    check_scrubbing_reads_nothing("Data/bending-tube (OBJ)", reader,
+                                  lambda k: obj_points(frames[k]), VTK_DOUBLE,
+                                  ReferenceMedialMesh=ma)
+    Delete(ma)
+    Delete(reader)
+    curl = os.path.join(t.SOURCE_DIR, "Data", "creature-curl")
+    reader = OpenDataFile(os.path.join(curl, "creature.pvd"))
+    check_scrubbing_reads_nothing(
+        "Data/creature-curl (.pvd)", reader,
+        lambda k: vtp_points(os.path.join(curl, "creature_%03d.vtp" % k)), VTK_FLOAT,
+        NumberOfSpheres=40)
+    Delete(reader)
     check_stage2_dropped()
     check_downstream_of_the_surface_port()
     check_sequence("Data/bending-tube", t.tube_frames(), t.tube_reference())
