@@ -612,15 +612,9 @@ vtkDeformableMedialMesh::PassOutcome vtkDeformableMedialMesh::FitPass(
   }
   catch (const dmat::FitCancelled&)
   {
-    if (passes.timedOut)
-    {
-      this->EndFitWithError("The fit stopped at its Fit Time Limit of " +
-        std::to_string(this->FitTimeLimit) + " s, on time step " + std::to_string(frame) +
-        " (" + std::to_string(passes.next) + " of " + std::to_string(passes.order.size()) +
-        " time steps fitted); raise the limit (0: none) to fit the whole sequence.");
-      return PassOutcome::Failed;
-    }
-    return PassOutcome::Aborted;
+    return this->StoppedPass(", on time step " + std::to_string(frame) + " (" +
+      std::to_string(passes.next) + " of " + std::to_string(passes.order.size()) +
+      " time steps fitted); raise the limit (0: none) to fit the whole sequence.");
   }
   catch (const std::exception& e)
   {
@@ -669,14 +663,7 @@ vtkDeformableMedialMesh::PassOutcome vtkDeformableMedialMesh::FitToTarget()
   }
   catch (const dmat::FitCancelled&)
   {
-    if (!passes.timedOut)
-    {
-      return PassOutcome::Aborted;
-    }
-    this->EndFitWithError("The fit stopped at its Fit Time Limit of " +
-      std::to_string(this->FitTimeLimit) +
-      " s while refining towards its target; raise the limit (0: none).");
-    return PassOutcome::Failed;
+    return this->StoppedPass(" while refining towards its target; raise the limit (0: none).");
   }
   catch (const std::exception& e)
   {
@@ -693,6 +680,18 @@ vtkDeformableMedialMesh::PassOutcome vtkDeformableMedialMesh::FitToTarget()
     vtkWarningMacro(<< "The refinement stopped short of its target: " << refined.message);
   }
   return PassOutcome::Completed;
+}
+
+vtkDeformableMedialMesh::PassOutcome vtkDeformableMedialMesh::StoppedPass(
+  const std::string& where)
+{
+  if (!this->Internal->passes.timedOut)
+  {
+    return PassOutcome::Aborted;
+  }
+  this->EndFitWithError("The fit stopped at its Fit Time Limit of " +
+    std::to_string(this->FitTimeLimit) + " s" + where);
+  return PassOutcome::Failed;
 }
 
 dmat::FitParameters vtkDeformableMedialMesh::SolverParameters() const
@@ -742,14 +741,7 @@ vtkDeformableMedialMesh::PassOutcome vtkDeformableMedialMesh::SurveyPass(
   }
   if (this->FitCancelled())
   {
-    if (!passes.timedOut)
-    {
-      return PassOutcome::Aborted;
-    }
-    this->EndFitWithError("The fit stopped at its Fit Time Limit of " +
-      std::to_string(this->FitTimeLimit) +
-      " s while choosing the reference frame; raise the limit (0: none).");
-    return PassOutcome::Failed;
+    return this->StoppedPass(" while choosing the reference frame; raise the limit (0: none).");
   }
   // The survey is the first tenth of the progress bar.
   this->UpdateProgress(0.1 * static_cast<double>(passes.next + 1) / in.frameCount());

@@ -171,6 +171,9 @@ private:
   /// time steps; after the last one this fits them all and refines.
   PassOutcome FitToTarget();
   bool Refines() const { return this->TargetError > 0.0 || this->TargetMeanError > 0.0; }
+  /// A fit the cancel poll stopped: Aborted, or at FitTimeLimit an error
+  /// "The fit stopped at its Fit Time Limit of T s<where>" and Failed.
+  PassOutcome StoppedPass(const std::string& where);
   /// The solver's parameters from the properties; throws
   /// std::invalid_argument for a CorrespondenceRule that is neither 0 nor 1.
   dmat::FitParameters SolverParameters() const;

@@ -92,3 +92,17 @@ class CapturedErrors:
 
     def output(self):
         return self.window.GetOutput()
+
+
+def captured_update(proxy, time_value):
+    """proxy.UpdatePipeline(time_value), kept off stderr; returns the VTK
+    error and warning text it produced."""
+    from vtkmodules.vtkCommonCore import vtkLogger
+
+    vtkLogger.SetStderrVerbosity(vtkLogger.VERBOSITY_OFF)
+    try:
+        with CapturedErrors() as captured:
+            proxy.UpdatePipeline(time_value)
+    finally:
+        vtkLogger.SetStderrVerbosity(vtkLogger.VERBOSITY_INFO)
+    return captured.text

@@ -16,23 +16,12 @@ import tempfile
 
 from paraview import servermanager as sm
 from paraview.simple import DeformableMedialMesh, Delete, OpenDataFile
-from vtkmodules.vtkCommonCore import vtkLogger
 
 import dmat_testing as t
 
 DMAT_FIT = os.path.join(t.BINARY_DIR, "bin", "dmat-fit")
 TARGET = 1e-2
 BUDGET = 12  # the default, twice the reference's 3 spheres, stops at 6 short of it
-
-
-def captured_update(proxy, time_value):
-    vtkLogger.SetStderrVerbosity(vtkLogger.VERBOSITY_OFF)
-    try:
-        with t.CapturedErrors() as captured:
-            proxy.UpdatePipeline(time_value)
-    finally:
-        vtkLogger.SetStderrVerbosity(vtkLogger.VERBOSITY_INFO)
-    return captured.text
 
 
 def close(a, b, rel, absolute=1e-12):
@@ -62,7 +51,7 @@ def main():
 
     print("== TargetError %g, MaximumNumberOfSpheres %d against dmat-fit" % (TARGET, BUDGET),
           flush=True)
-    text = captured_update(fit, steps[4])
+    text = t.captured_update(fit, steps[4])
     assert "ERROR" not in text and "Warning" not in text, text
     with tempfile.TemporaryDirectory() as out:
         rows = dmat_fit(frames, out, ["--target-error", str(TARGET), "--max-spheres", str(BUDGET)])
@@ -101,7 +90,7 @@ def main():
     print("== a budget too small for the target", flush=True)
     fit.TargetError = 1e-3
     fit.MaximumNumberOfSpheres = 5
-    text = captured_update(fit, steps[0])
+    text = t.captured_update(fit, steps[0])
     assert "ERROR" not in text, text
     assert "The refinement stopped short of its target: the sphere budget (5)" in text, text
     mesh = sm.Fetch(fit, idx=0)
@@ -117,13 +106,13 @@ def main():
                                  "MaximumNumberOfSpheres must be 0 (twice the reference's "
                                  "spheres) or at least 2 and at most 100000 spheres, got 1")):
         setattr(fit, name, value)
-        text = captured_update(fit, steps[0])
+        text = t.captured_update(fit, steps[0])
         assert phrase in text, (name, text)
         assert sm.Fetch(fit, idx=2).GetNumberOfRows() == 0
         setattr(fit, name, {"TargetError": TARGET, "TargetMeanError": 0.0,
                             "MaximumNumberOfSpheres": BUDGET}[name])
         print("   %s = %r: %s" % (name, value, phrase))
-    text = captured_update(fit, steps[0])
+    text = t.captured_update(fit, steps[0])
     assert "ERROR" not in text and sm.Fetch(fit, idx=0).GetNumberOfPoints() == spheres, text
 
     print("== no target: no refinement (the reference's 3 spheres)", flush=True)

@@ -17,22 +17,11 @@ import numpy as np
 from paraview import servermanager as sm
 from paraview.simple import DeformableMedialMesh, Delete, MedialAxisTransform, OpenDataFile
 from vtkmodules.util.numpy_support import vtk_to_numpy
-from vtkmodules.vtkCommonCore import vtkLogger
 
 import dmat_testing as t
 
 CURL = os.path.join(t.SOURCE_DIR, "Data", "creature-curl", "creature.pvd")
 TOO_MANY = 4096  # more than any CI machine's cores
-
-
-def captured_update(proxy, time_value):
-    vtkLogger.SetStderrVerbosity(vtkLogger.VERBOSITY_OFF)
-    try:
-        with t.CapturedErrors() as captured:
-            proxy.UpdatePipeline(time_value)
-    finally:
-        vtkLogger.SetStderrVerbosity(vtkLogger.VERBOSITY_INFO)
-    return captured.text
 
 
 def arrays(data):
@@ -69,26 +58,26 @@ def expect_identical(got, expected, what):
 def check_fit(source, last):
     print("== Deformable Medial Mesh: outputs for any NumberOfThreads", flush=True)
     fit = DeformableMedialMesh(Input=source, NumberOfSpheres=60, NumberOfThreads=1)
-    text = captured_update(fit, last)
+    text = t.captured_update(fit, last)
     assert "ERROR" not in text and "Warning" not in text, text
     one = outputs(fit, (0, 1, 2))
     assert len(one[0]["points"]) == 60 and len(one[2]["column:MeanError"]) == 24, \
         (len(one[0]["points"]), len(one[2]["column:MeanError"]))
     for threads in (2, 0, -1):
         fit.NumberOfThreads = threads
-        text = captured_update(fit, last)
+        text = t.captured_update(fit, last)
         assert "ERROR" not in text and "Warning" not in text, (threads, text)
         expect_identical(outputs(fit, (0, 1, 2)), one, "NumberOfThreads %d" % threads)
         print("   NumberOfThreads %d: identical to 1 thread" % threads)
     fit.NumberOfThreads = TOO_MANY
-    text = captured_update(fit, last)
+    text = t.captured_update(fit, last)
     assert "ERROR" not in text, text
     assert "NumberOfThreads: %d threads were asked for, more than the" % TOO_MANY in text, text
     assert text.count("threads were asked for") == 1, text  # once a fit, not once a frame
     expect_identical(outputs(fit, (0, 1, 2)), one, "NumberOfThreads %d" % TOO_MANY)
     print("   NumberOfThreads %d: identical, warned once" % TOO_MANY)
     fit.NumberOfThreads = -2
-    text = captured_update(fit, last)
+    text = t.captured_update(fit, last)
     assert "NumberOfThreads must be -1 (OMP_NUM_THREADS, or all cores), 0 (all cores) or a " \
            "positive count, got -2" in text, text
     assert sm.Fetch(fit, idx=0).GetNumberOfPoints() == 0
@@ -96,7 +85,7 @@ def check_fit(source, last):
     assert sm.Fetch(fit, idx=2).GetNumberOfRows() == 0
     print("   NumberOfThreads -2: the error names it, the outputs are empty")
     fit.NumberOfThreads = 2
-    text = captured_update(fit, last)
+    text = t.captured_update(fit, last)
     assert "ERROR" not in text, text
     expect_identical(outputs(fit, (0, 1, 2)), one, "NumberOfThreads 2 after the error")
     print("   fixed: identical again")
@@ -106,7 +95,7 @@ def check_fit(source, last):
 def check_transform(source, last):
     print("== Medial Axis Transform: the medial mesh for any NumberOfThreads", flush=True)
     transform = MedialAxisTransform(Input=source, NumberOfSpheres=60, NumberOfThreads=1)
-    text = captured_update(transform, last)
+    text = t.captured_update(transform, last)
     assert "ERROR" not in text, text
     data = sm.Fetch(transform)
     one = [arrays(data)]
@@ -114,7 +103,7 @@ def check_transform(source, last):
     mean = data.GetFieldData().GetArray("MeanError").GetValue(0)
     for threads in (2, 0, TOO_MANY):
         transform.NumberOfThreads = threads
-        text = captured_update(transform, last)
+        text = t.captured_update(transform, last)
         assert "ERROR" not in text, (threads, text)
         assert ("more than the" in text) == (threads == TOO_MANY), (threads, text)
         data = sm.Fetch(transform)
@@ -122,7 +111,7 @@ def check_transform(source, last):
         assert data.GetFieldData().GetArray("MeanError").GetValue(0) == mean
         print("   NumberOfThreads %d: identical to 1 thread" % threads)
     transform.NumberOfThreads = -7
-    text = captured_update(transform, last)
+    text = t.captured_update(transform, last)
     assert "NumberOfThreads must be -1" in text and "got -7" in text, text
     print("   NumberOfThreads -7: the error names it")
     Delete(transform)
