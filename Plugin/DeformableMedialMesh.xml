@@ -218,8 +218,18 @@
         <Documentation>
           The sphere budget of the refinement (dmat-fit --max-spheres): it stops there, with a
           warning, when a frame still misses the target. 0 (the default): twice the reference
-          medial mesh's spheres; else 2 to 100000.
+          medial mesh's spheres; else 2 to 100000. Greyed out while neither target is set.
         </Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="CompositeDecorator">
+            <Expression type="or">
+              <PropertyWidgetDecorator type="GenericDecorator" mode="enabled_state"
+                                       property="TargetError" value="0" inverse="1" />
+              <PropertyWidgetDecorator type="GenericDecorator" mode="enabled_state"
+                                       property="TargetMeanError" value="0" inverse="1" />
+            </Expression>
+          </PropertyWidgetDecorator>
+        </Hints>
       </IntVectorProperty>
       <DoubleVectorProperty name="FitTimeLimit" label="Fit Time Limit" command="SetFitTimeLimit"
                             number_of_elements="1" default_values="0" panel_visibility="advanced">
