@@ -57,6 +57,8 @@ endif()
 # Benchmarks (not tests): run by hand, see README "Performance".
 add_executable(dmat-bench-fit Benchmarks/bench_fit.cpp)
 target_link_libraries(dmat-bench-fit PRIVATE dmat_solver)
+add_executable(dmat-bench-segments Benchmarks/bench_segments.cpp)
+target_link_libraries(dmat-bench-segments PRIVATE dmat_solver)
 add_executable(dmat-bench-voronoi Benchmarks/bench_voronoi_medial_mesh.cpp)
 target_link_libraries(dmat-bench-voronoi PRIVATE dmat_solver)
 add_executable(dmat-bench-winding Benchmarks/bench_winding_number.cpp)

@@ -261,6 +261,27 @@ const FrameResult& SequenceFit::fitFrame(
   return record(k, vertices, std::move(fit), std::move(out));
 }
 
+const FrameResult& SequenceFit::fitFrameIndependently(
+  int k, const TriangleSurface& surface, const std::function<bool()>& cancelled)
+{
+  if (k == result_.referenceFrame)
+  {
+    return fitFrame(k, surface, cancelled);
+  }
+  checkFrame(k, surface);
+  std::vector<Vec3> storage;
+  const std::vector<Vec3>& vertices = fittedVertices(surface, storage);
+  FrameResult out;
+  out.frame = k;
+  out.start = FrameStart::Transferred;
+  const auto fitStart = Clock::now();
+  const std::vector<Vec3> transferred = transferredCenters(
+    result_.primitives, correspondences_, referenceVertices_, vertices, reference_.centers);
+  FrameFit fit = fitter_->fit(vertices, transferred, reference_.radii, cancelled);
+  out.fitSeconds = secondsSince(fitStart);
+  return record(k, vertices, std::move(fit), std::move(out));
+}
+
 const FrameResult& SequenceFit::fitFrameFrom(int k, const TriangleSurface& surface,
   const std::vector<Vec3>& centers, const std::vector<double>& radii,
   const std::function<bool()>& cancelled)

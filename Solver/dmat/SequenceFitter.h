@@ -122,6 +122,14 @@ public:
     const std::vector<Vec3>& centers, const std::vector<double>& radii,
     const std::function<bool()>& cancelled = {});
 
+  /// Fits frame k from the reference medial mesh carried to it by the
+  /// surface's motion (FrameStart::Transferred), whatever the other frames:
+  /// the start of a segment of the chain that does not wait for the frames
+  /// between it and the reference frame. The frames after it (away from the
+  /// reference frame) then chain from it with fitFrame.
+  const FrameResult& fitFrameIndependently(int k, const TriangleSurface& surface,
+    const std::function<bool()>& cancelled = {});
+
   bool isFitted(int k) const { return result_.frames.at(k).frame >= 0; }
   const SequenceResult& result() const { return result_; }
   SequenceResult takeResult() { return std::move(result_); }

@@ -247,6 +247,39 @@ TEST(FootprintUpdates, TheSequenceFitBeatsTheAppendixFitOnTheBendingTube)
   }
 }
 
+// A segment of the chain started on its own (a rank fitting frames 6..11
+// while another fits 0..5): frame 6 fitted independently is, bit for bit,
+// the chain's frame 6 with every frame started from the carried reference
+// mesh, without frames 1..5 fitted; the chain then goes on from it.
+TEST(FootprintUpdates, AFrameFittedIndependentlyNeedsNoOtherFrame)
+{
+  const std::string folder = std::string(DMAT_SOURCE_DIR) + "/Data/bending-tube";
+  const std::vector<TriangleSurface> frames = readFrames(folder, "tube_%02d.obj", 12);
+  const MedialMesh reference = readMaFile(folder + "/tube_reference.ma");
+  FitParameters carried;
+  carried.frameStart = FrameStart::Transferred;
+  const SequenceResult chain = fitSequence(framesInMemory(frames), reference, 0, carried);
+
+  SequenceFit segment(reference, frames[0], 0, 12, carried);
+  const FrameResult& six = segment.fitFrameIndependently(6, frames[6]);
+  EXPECT_FALSE(segment.isFitted(0));
+  EXPECT_FALSE(segment.isFitted(5));
+  EXPECT_EQ(six.start, FrameStart::Transferred);
+  ASSERT_EQ(six.centers.size(), chain.frames[6].centers.size());
+  for (std::size_t l = 0; l < six.centers.size(); ++l)
+  {
+    EXPECT_EQ(six.centers[l], chain.frames[6].centers[l]) << "sphere " << l;
+    EXPECT_EQ(six.radii[l], chain.frames[6].radii[l]) << "sphere " << l;
+  }
+  // Frame 7 chains from frame 6 (its neighbour towards the reference frame).
+  const FrameResult& seven = segment.fitFrame(7, frames[7]);
+  EXPECT_TRUE(std::isfinite(seven.errors.mean));
+  EXPECT_LT(seven.errors.max, 2.0 * chain.frames[7].errors.max);
+  // The reference frame itself is the chain's.
+  SequenceFit own(reference, frames[0], 0, 12, carried);
+  EXPECT_EQ(own.fitFrameIndependently(0, frames[0]).centers, chain.frames[0].centers);
+}
+
 TEST(FootprintUpdates, CatPosesFarApartFitCloseToQmatPerPose)
 {
   // cat-poses is a pose set, not an animation: with the appendix's fit the
