@@ -330,16 +330,7 @@ FrameFit FrameFitter::fitFrom(const std::vector<Vec3>& vertices,
   const std::vector<Correspondence>* correspondences, const std::function<bool()>& cancelled,
   bool startMeasured)
 {
-  if (vertices.size() != referenceModel_.correspondences.size())
-  {
-    throw std::invalid_argument("the frame has " + std::to_string(vertices.size()) +
-      " vertices, the reference frame " + std::to_string(referenceModel_.correspondences.size()));
-  }
-  if (static_cast<int>(centers.size()) != referenceModel_.sphereCount ||
-    static_cast<int>(radii.size()) != referenceModel_.sphereCount)
-  {
-    throw std::invalid_argument("starting spheres do not match the reference medial mesh");
-  }
+  checkStart(vertices, centers, radii);
   const auto checkCancel = [&]() {
     if (cancelled && cancelled())
     {
@@ -382,10 +373,7 @@ FrameFit FrameFitter::fitFrom(const std::vector<Vec3>& vertices,
   {
     // The start is a candidate: its footprints' signed distances are its
     // vertices' distances to the envelope.
-    best.centers = state.centers;
-    best.radii = state.radii;
-    best.motions = state.motions;
-    best.keptRound = -1;
+    keepSpheres(state, -1, best);
     bestFootprints.correspondences = *correspondences;
     bestFootprints.errors.resize(correspondences->size());
     for (std::size_t i = 0; i < correspondences->size(); ++i)
@@ -408,10 +396,7 @@ FrameFit FrameFitter::fitFrom(const std::vector<Vec3>& vertices,
     parameters_.updateRule == CorrespondenceRule::SignedDistance)
   {
     checkCancel();
-    fallback.centers = state.centers;
-    fallback.radii = state.radii;
-    fallback.motions = state.motions;
-    fallback.keptRound = -1;
+    keepSpheres(state, -1, fallback);
     fallback.energy = arapEnergy(*model, vertices, state.centers, state.radii, state.motions);
     fallbackFootprints = measure(vertices, state, hints);
   }
@@ -434,63 +419,12 @@ FrameFit FrameFitter::fitFrom(const std::vector<Vec3>& vertices,
     Footprints footprints;
     if (parameters_.optimizeRadii && (updateRound || rounds == 1))
     {
-      // E does not see every direction of stage 2 (a slab's spheres can
-      // inflate along its tangent planes at no cost where few vertices
-      // correspond, e.g. 200 spheres on a 626-vertex tube; a sphere can
-      // swallow surface that corresponds to other primitives), so the
-      // envelope can run away from the frame: outside it, or to 1.5 times
-      // the error before (stage 1's on at most 1000 vertices in the
-      // appendix's fit, else the previous round's). Then stage 2 runs again
-      // from stage 1's result with ten times the damping (a trust region),
-      // up to three times; if it still runs away the round keeps stage 1's
-      // result (stage2Rejected). energyHistory keeps every try.
-      const FrameFit stage1 = state;
       const bool appendixFit = rounds == 1;
       const double before = appendixFit || round == 0
         ? sampledEnvelopeError(vertices, state.centers, state.radii, primitives)
         : bestFootprints.mean;
-      // The appendix's fit (no footprint updates) takes the undamped step.
-      double damping = appendixFit ? 0.0 : parameters_.radiusDamping;
-      for (int attempt = 0;; ++attempt)
-      {
-        state.stage2Iterations +=
-          runStage(*model, moments, vertices, true, maxIterations, damping, state, checkCancel);
-        checkCancel();
-        bool ranAway = envelopeRanAway(vertices, state.centers, state.radii, radiusBounds_);
-        if (!ranAway && (appendixFit || round == 0))
-        {
-          ranAway = sampledEnvelopeError(vertices, state.centers, state.radii, primitives) >
-            kRunAwayErrorRatio * before;
-        }
-        if (!ranAway)
-        {
-          footprints = measure(vertices, state, hints);
-          ranAway = !appendixFit && round > 0 && footprints.mean > kRunAwayErrorRatio * before;
-        }
-        if (!ranAway)
-        {
-          break;
-        }
-        const int s1 = state.stage1Iterations, s2 = state.stage2Iterations;
-        const int bounded = state.boundedSteps;
-        std::vector<double> history = std::move(state.energyHistory);
-        std::vector<int> starts = std::move(state.stageStarts);
-        state = stage1;
-        state.stage1Iterations = s1;
-        state.stage2Iterations = s2;
-        state.boundedSteps = bounded;
-        state.energyHistory = std::move(history);
-        state.stageStarts = std::move(starts);
-        if (attempt == kStage2Retries)
-        {
-          state.stage2Rejected = true;
-          ++state.stage2Drops;
-          footprints = measure(vertices, state, hints);
-          break;
-        }
-        ++state.dampingRetries;
-        damping = std::max(kDampingGrowth * damping, kRetryDamping);
-      }
+      footprints = runRadiiStage(*model, moments, vertices, maxIterations, appendixFit,
+        round == 0, before, hints, state, checkCancel);
     }
     else
     {
@@ -505,12 +439,7 @@ FrameFit FrameFitter::fitFrom(const std::vector<Vec3>& vertices,
       round + 1 < rounds ? footprints.correspondences : std::vector<Correspondence>();
     if (footprints.mean < bestFootprints.mean)
     {
-      best.centers = state.centers;
-      best.radii = state.radii;
-      best.motions = state.motions;
-      best.energy = state.energy;
-      best.stage2Rejected = state.stage2Rejected;
-      best.keptRound = round;
+      keepSpheres(state, round, best);
       bestFootprints = std::move(footprints);
     }
     stale = improved ? 0 : stale + 1;
@@ -534,22 +463,108 @@ FrameFit FrameFitter::fitFrom(const std::vector<Vec3>& vertices,
     bestFootprints = std::move(fallbackFootprints);
   }
   // The totals of every round; the spheres of the best one.
-  state.centers = std::move(best.centers);
-  state.radii = std::move(best.radii);
-  state.motions = std::move(best.motions);
-  state.energy = best.energy;
-  state.stage2Rejected = best.stage2Rejected;
-  state.keptRound = best.keptRound;
+  keepSpheres(best, best.keptRound, state);
   state.correspondences = std::move(bestFootprints.correspondences);
   state.vertexErrors = std::move(bestFootprints.errors);
-  state.radiiAtBound = 0;
+  state.radiiAtBound = radiiAtBound(state.radii);
+  return state;
+}
+
+void FrameFitter::checkStart(const std::vector<Vec3>& vertices, const std::vector<Vec3>& centers,
+  const std::vector<double>& radii) const
+{
+  if (vertices.size() != referenceModel_.correspondences.size())
+  {
+    throw std::invalid_argument("the frame has " + std::to_string(vertices.size()) +
+      " vertices, the reference frame " + std::to_string(referenceModel_.correspondences.size()));
+  }
+  if (static_cast<int>(centers.size()) != referenceModel_.sphereCount ||
+    static_cast<int>(radii.size()) != referenceModel_.sphereCount)
+  {
+    throw std::invalid_argument("starting spheres do not match the reference medial mesh");
+  }
+}
+
+int FrameFitter::radiiAtBound(const std::vector<double>& radii) const
+{
+  int count = 0;
   for (int l = 0; l < referenceModel_.sphereCount; ++l)
   {
-    if (state.radii[l] <= radiusBounds_[l] * (1.0 + kReportedAtBoundSlack))
+    if (radii[l] <= radiusBounds_[l] * (1.0 + kReportedAtBoundSlack))
     {
-      ++state.radiiAtBound;
+      ++count;
     }
   }
-  return state;
+  return count;
+}
+
+void FrameFitter::keepSpheres(const FrameFit& from, int round, FrameFit& to)
+{
+  to.centers = from.centers;
+  to.radii = from.radii;
+  to.motions = from.motions;
+  to.energy = from.energy;
+  to.stage2Rejected = from.stage2Rejected;
+  to.keptRound = round;
+}
+
+FrameFitter::Footprints FrameFitter::runRadiiStage(const ArapModel& model,
+  const FrameMoments& moments, const std::vector<Vec3>& vertices, int maxIterations,
+  bool appendixFit, bool firstRound, double before, const std::vector<int>& hints,
+  FrameFit& state, const std::function<void()>& checkCancel)
+{
+  // E does not see every direction of stage 2 (a slab's spheres can inflate
+  // along its tangent planes at no cost where few vertices correspond, e.g.
+  // 200 spheres on a 626-vertex tube; a sphere can swallow surface that
+  // corresponds to other primitives), so the envelope can run away from the
+  // frame: outside it, or to 1.5 times the error before (stage 1's on at
+  // most 1000 vertices in the appendix's fit, else the previous round's).
+  // Then stage 2 runs again from stage 1's result with ten times the damping
+  // (a trust region), up to three times; if it still runs away the round
+  // keeps stage 1's result (stage2Rejected). energyHistory keeps every try.
+  const std::vector<Primitive>& primitives = referenceModel_.primitives;
+  const FrameFit stage1 = state;
+  // The appendix's fit (no footprint updates) takes the undamped step.
+  double damping = appendixFit ? 0.0 : parameters_.radiusDamping;
+  for (int attempt = 0;; ++attempt)
+  {
+    state.stage2Iterations +=
+      runStage(model, moments, vertices, true, maxIterations, damping, state, checkCancel);
+    checkCancel();
+    bool ranAway = envelopeRanAway(vertices, state.centers, state.radii, radiusBounds_);
+    if (!ranAway && (appendixFit || firstRound))
+    {
+      ranAway = sampledEnvelopeError(vertices, state.centers, state.radii, primitives) >
+        kRunAwayErrorRatio * before;
+    }
+    Footprints footprints;
+    if (!ranAway)
+    {
+      footprints = measure(vertices, state, hints);
+      ranAway = !appendixFit && !firstRound && footprints.mean > kRunAwayErrorRatio * before;
+    }
+    if (!ranAway)
+    {
+      return footprints;
+    }
+    const int s1 = state.stage1Iterations, s2 = state.stage2Iterations;
+    const int bounded = state.boundedSteps;
+    std::vector<double> history = std::move(state.energyHistory);
+    std::vector<int> starts = std::move(state.stageStarts);
+    state = stage1;
+    state.stage1Iterations = s1;
+    state.stage2Iterations = s2;
+    state.boundedSteps = bounded;
+    state.energyHistory = std::move(history);
+    state.stageStarts = std::move(starts);
+    if (attempt == kStage2Retries)
+    {
+      state.stage2Rejected = true;
+      ++state.stage2Drops;
+      return measure(vertices, state, hints);
+    }
+    ++state.dampingRetries;
+    damping = std::max(kDampingGrowth * damping, kRetryDamping);
+  }
 }
 } // namespace dmat

@@ -107,6 +107,24 @@ private:
   int runStage(const ArapModel& model, const FrameMoments& moments,
     const std::vector<Vec3>& vertices, bool withRadii, int maxIterations, double damping,
     FrameFit& state, const std::function<void()>& checkCancel);
+  /// Stage 2 of one round from stage 1's result in `state`, rerun with more
+  /// damping while the envelope runs away from the frame (past the bounds,
+  /// or kRunAwayErrorRatio times `before`, the error before it), and kept at
+  /// stage 1's result (stage2Rejected) when it still does; returns the
+  /// footprints of what `state` ends with.
+  Footprints runRadiiStage(const ArapModel& model, const FrameMoments& moments,
+    const std::vector<Vec3>& vertices, int maxIterations, bool appendixFit, bool firstRound,
+    double before, const std::vector<int>& hints, FrameFit& state,
+    const std::function<void()>& checkCancel);
+  /// Throws std::invalid_argument for a frame or start that does not match
+  /// the reference's vertices and spheres.
+  void checkStart(const std::vector<Vec3>& vertices, const std::vector<Vec3>& centers,
+    const std::vector<double>& radii) const;
+  /// The radii within kReportedAtBoundSlack of their positivity bound.
+  int radiiAtBound(const std::vector<double>& radii) const;
+  /// The spheres, motions, energy and stage-2 outcome of `from` into `to`,
+  /// as the result of `round` (-1: the start).
+  static void keepSpheres(const FrameFit& from, int round, FrameFit& to);
   bool radiusGlobalStep(const ArapModel& model, const FrameMoments& moments,
     const std::vector<Vec3>& vertices, double energyBefore, double damping, FrameFit& state);
   Footprints measure(const std::vector<Vec3>& vertices, const FrameFit& state,

@@ -246,26 +246,63 @@ bool CenterRadiusSolver::solve(const ArapModel& model, const FrameMoments& momen
     buildPattern(model);
   }
   fillStaticValues(model);
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(matrix_.rows());
-  double* values = matrix_.valuePtr();
+  fixRadiusRows(radiusFixed);
+  Eigen::VectorXd rhs = addCouplings(model, moments, motions, radiusFixed, radii);
+  if (damping > 0.0)
+  {
+    addDamping(model.sphereCount, radiusFixed, centers, radii, damping, rhs);
+  }
+  if (!factorize(model.sphereCount, radiusFixed, centers, radii, rhs))
+  {
+    return false;
+  }
+  const Eigen::VectorXd x = ldlt_.solve(rhs);
+  if (!x.allFinite())
+  {
+    return false;
+  }
+  for (int l = 0; l < model.sphereCount; ++l)
+  {
+    centers[l] = x.segment<3>(centerIndex_[l]);
+    if (!radiusFixed[l])
+    {
+      radii[l] = x[radiusIndex_[l]];
+    }
+  }
+  return true;
+}
+
+bool CenterRadiusSolver::isFixedRadius(int unknown, const std::vector<char>& radiusFixed) const
+{
+  const int l = radiusUnknown_[unknown];
+  return l >= 0 && radiusFixed[l];
+}
+
+void CenterRadiusSolver::fixRadiusRows(const std::vector<char>& radiusFixed)
+{
   // A fixed radius's row and column: 1 on the diagonal, 0 elsewhere (its
-  // coupling to the other unknowns moves to their right-hand sides below).
-  const auto isFixedRadius = [&](int unknown) {
-    const int l = radiusUnknown_[unknown];
-    return l >= 0 && radiusFixed[l];
-  };
+  // coupling to the other unknowns moves to their right-hand sides).
+  double* values = matrix_.valuePtr();
   for (int col = 0; col < matrix_.outerSize(); ++col)
   {
-    const bool fixedCol = isFixedRadius(col);
+    const bool fixedCol = isFixedRadius(col, radiusFixed);
     for (int k = matrix_.outerIndexPtr()[col]; k < matrix_.outerIndexPtr()[col + 1]; ++k)
     {
       const int row = matrix_.innerIndexPtr()[k];
-      if (fixedCol || isFixedRadius(row))
+      if (fixedCol || isFixedRadius(row, radiusFixed))
       {
         values[k] = row == col ? 1.0 : 0.0;
       }
     }
   }
+}
+
+Eigen::VectorXd CenterRadiusSolver::addCouplings(const ArapModel& model,
+  const FrameMoments& moments, const RigidMotions& motions, const std::vector<char>& radiusFixed,
+  const std::vector<double>& radii)
+{
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(matrix_.rows());
+  double* values = matrix_.valuePtr();
   const double w = model.arapWeight;
   for (int j = 0; j < static_cast<int>(model.primitives.size()); ++j)
   {
@@ -321,45 +358,55 @@ bool CenterRadiusSolver::solve(const ArapModel& model, const FrameMoments& momen
       rhs[radiusIndex_[l]] = radii[l];
     }
   }
-  if (damping > 0.0)
+  return rhs;
+}
+
+void CenterRadiusSolver::addDamping(int sphereCount, const std::vector<char>& radiusFixed,
+  const std::vector<Vec3>& centers, const std::vector<double>& radii, double damping,
+  Eigen::VectorXd& rhs)
+{
+  double* values = matrix_.valuePtr();
+  // Marquardt's scaling by the diagonal, with the mean diagonal of the
+  // centres and of the free radii as floors: an unknown that E hardly sees
+  // has a tiny diagonal and would otherwise get no damping at all.
+  double centerMean = 0.0, radiusMean = 0.0;
+  int freeRadii = 0;
+  for (int l = 0; l < sphereCount; ++l)
   {
-    // Marquardt's scaling by the diagonal, with the mean diagonal of the
-    // centres and of the free radii as floors: an unknown that E hardly sees
-    // has a tiny diagonal and would otherwise get no damping at all.
-    double centerMean = 0.0, radiusMean = 0.0;
-    int freeRadii = 0;
-    for (int l = 0; l < model.sphereCount; ++l)
+    for (int d = 0; d < 3; ++d)
     {
-      for (int d = 0; d < 3; ++d)
-      {
-        centerMean += values[diagonalOffsets_[centerIndex_[l] + d]];
-      }
-      if (!radiusFixed[l])
-      {
-        radiusMean += values[diagonalOffsets_[radiusIndex_[l]]];
-        ++freeRadii;
-      }
+      centerMean += values[diagonalOffsets_[centerIndex_[l] + d]];
     }
-    centerMean /= 3.0 * std::max(model.sphereCount, 1);
-    radiusMean /= std::max(freeRadii, 1);
-    for (int l = 0; l < model.sphereCount; ++l)
+    if (!radiusFixed[l])
     {
-      for (int d = 0; d < 3; ++d)
-      {
-        double& a = values[diagonalOffsets_[centerIndex_[l] + d]];
-        const double mu = damping * std::max(a, centerMean);
-        rhs[centerIndex_[l] + d] += mu * centers[l][d];
-        a += mu;
-      }
-      if (!radiusFixed[l])
-      {
-        double& a = values[diagonalOffsets_[radiusIndex_[l]]];
-        const double mu = damping * std::max(a, radiusMean);
-        rhs[radiusIndex_[l]] += mu * radii[l];
-        a += mu;
-      }
+      radiusMean += values[diagonalOffsets_[radiusIndex_[l]]];
+      ++freeRadii;
     }
   }
+  centerMean /= 3.0 * std::max(sphereCount, 1);
+  radiusMean /= std::max(freeRadii, 1);
+  for (int l = 0; l < sphereCount; ++l)
+  {
+    for (int d = 0; d < 3; ++d)
+    {
+      double& a = values[diagonalOffsets_[centerIndex_[l] + d]];
+      const double mu = damping * std::max(a, centerMean);
+      rhs[centerIndex_[l] + d] += mu * centers[l][d];
+      a += mu;
+    }
+    if (!radiusFixed[l])
+    {
+      double& a = values[diagonalOffsets_[radiusIndex_[l]]];
+      const double mu = damping * std::max(a, radiusMean);
+      rhs[radiusIndex_[l]] += mu * radii[l];
+      a += mu;
+    }
+  }
+}
+
+bool CenterRadiusSolver::factorize(int sphereCount, const std::vector<char>& radiusFixed,
+  const std::vector<Vec3>& centers, const std::vector<double>& radii, Eigen::VectorXd& rhs)
+{
   ldlt_.factorize(matrix_);
   if (ldlt_.info() != Eigen::Success)
   {
@@ -374,14 +421,14 @@ bool CenterRadiusSolver::solve(const ArapModel& model, const FrameMoments& momen
     int freeUnknowns = 0;
     for (int k = 0; k < matrix_.rows(); ++k)
     {
-      if (!isFixedRadius(k))
+      if (!isFixedRadius(k, radiusFixed))
       {
         diagonal += std::abs(matrix_.coeff(k, k));
         ++freeUnknowns;
       }
     }
     const double mu = 1e-9 * std::max(diagonal / std::max(freeUnknowns, 1), 1e-300);
-    for (int l = 0; l < model.sphereCount; ++l)
+    for (int l = 0; l < sphereCount; ++l)
     {
       for (int d = 0; d < 3; ++d)
       {
@@ -396,19 +443,6 @@ bool CenterRadiusSolver::solve(const ArapModel& model, const FrameMoments& momen
     if (ldlt_.info() != Eigen::Success)
     {
       return false;
-    }
-  }
-  const Eigen::VectorXd x = ldlt_.solve(rhs);
-  if (!x.allFinite())
-  {
-    return false;
-  }
-  for (int l = 0; l < model.sphereCount; ++l)
-  {
-    centers[l] = x.segment<3>(centerIndex_[l]);
-    if (!radiusFixed[l])
-    {
-      radii[l] = x[radiusIndex_[l]];
     }
   }
   return true;

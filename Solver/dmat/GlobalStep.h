@@ -65,6 +65,26 @@ private:
   void buildPattern(const ArapModel& model);
   /// The matrix values of `model` (every R-independent entry, coupling 0).
   void fillStaticValues(const ArapModel& model);
+  /// Unknown `unknown` is a radius held fixed.
+  bool isFixedRadius(int unknown, const std::vector<char>& radiusFixed) const;
+  /// A fixed radius's row and column become the identity's.
+  void fixRadiusRows(const std::vector<char>& radiusFixed);
+  /// The rotation-dependent entries (the centre-radius couplings R_j T_j,ab)
+  /// and the right-hand side, Eq. (21), Eq. (22), Eq. (25); a fixed radius's
+  /// coupling moves to the right-hand side, its own row reads r_l = radii[l].
+  Eigen::VectorXd addCouplings(const ArapModel& model, const FrameMoments& moments,
+    const RigidMotions& motions, const std::vector<char>& radiusFixed,
+    const std::vector<double>& radii);
+  /// The Levenberg-Marquardt damping of solve(): mu_k on the diagonal, mu_k
+  /// times the current value on the right-hand side.
+  void addDamping(int sphereCount, const std::vector<char>& radiusFixed,
+    const std::vector<Vec3>& centers, const std::vector<double>& radii, double damping,
+    Eigen::VectorXd& rhs);
+  /// Factors the matrix; a semi-definite one gets a pull of every unknown to
+  /// its current value (a billionth of the mean diagonal) first. False if
+  /// even that cannot be factored.
+  bool factorize(int sphereCount, const std::vector<char>& radiusFixed,
+    const std::vector<Vec3>& centers, const std::vector<double>& radii, Eigen::VectorXd& rhs);
 
   /// Value offsets of one slot pair (a, b) of a primitive: centre-centre per
   /// coordinate, radius-radius, and the centre-radius couplings

@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <optional>
@@ -192,6 +193,79 @@ void checkFramesExist(const std::vector<std::string>& frames)
   }
 }
 
+/// The options of the fit and of the refinement (FitParameters,
+/// RefinementTarget): true when `arg` is one of them, its value taken by
+/// `value()`.
+bool parseFitOption(const std::string& arg, const std::function<std::string()>& value,
+  dmat::FitParameters& p, dmat::RefinementTarget& target)
+{
+  if (arg == "--arap-weight")
+  {
+    p.arapWeight = parseNumber(arg, value());
+  }
+  else if (arg == "--max-iterations")
+  {
+    p.maxIterations = parseInteger(arg, value());
+  }
+  else if (arg == "--tolerance")
+  {
+    p.tolerance = parseNumber(arg, value());
+  }
+  else if (arg == "--no-radii")
+  {
+    p.optimizeRadii = false;
+  }
+  else if (arg == "--correspondence")
+  {
+    p.correspondenceRule = dmat::parseCorrespondenceRule(value());
+  }
+  else if (arg == "--footprint-updates")
+  {
+    p.footprintUpdates = parseInteger(arg, value());
+  }
+  else if (arg == "--iterations-per-update")
+  {
+    p.iterationsPerUpdate = parseInteger(arg, value());
+  }
+  else if (arg == "--update-patience")
+  {
+    p.updatePatience = parseInteger(arg, value());
+  }
+  else if (arg == "--update-tolerance")
+  {
+    p.updateTolerance = parseNumber(arg, value());
+  }
+  else if (arg == "--radius-damping")
+  {
+    p.radiusDamping = parseNumber(arg, value());
+  }
+  else if (arg == "--target-error")
+  {
+    target.maxError = parseNumber(arg, value());
+  }
+  else if (arg == "--target-mean")
+  {
+    target.meanError = parseNumber(arg, value());
+  }
+  else if (arg == "--max-spheres")
+  {
+    target.maxSpheres = parseInteger(arg, value());
+  }
+  else if (arg == "--update-rule")
+  {
+    p.updateRule = dmat::parseCorrespondenceRule(value());
+  }
+  else if (arg == "--frame-start")
+  {
+    p.frameStart = dmat::parseFrameStart(value());
+  }
+  else
+  {
+    return false;
+  }
+  return true;
+}
+
 Options parseOptions(int argc, char** argv)
 {
   Options o;
@@ -259,66 +333,6 @@ Options parseOptions(int argc, char** argv)
       o.referenceAuto = k == "auto";
       o.referenceFrame = o.referenceAuto ? 0 : parseInteger(arg, k);
     }
-    else if (arg == "--arap-weight")
-    {
-      o.parameters.arapWeight = parseNumber(arg, value(i));
-    }
-    else if (arg == "--max-iterations")
-    {
-      o.parameters.maxIterations = parseInteger(arg, value(i));
-    }
-    else if (arg == "--tolerance")
-    {
-      o.parameters.tolerance = parseNumber(arg, value(i));
-    }
-    else if (arg == "--no-radii")
-    {
-      o.parameters.optimizeRadii = false;
-    }
-    else if (arg == "--correspondence")
-    {
-      o.parameters.correspondenceRule = dmat::parseCorrespondenceRule(value(i));
-    }
-    else if (arg == "--footprint-updates")
-    {
-      o.parameters.footprintUpdates = parseInteger(arg, value(i));
-    }
-    else if (arg == "--iterations-per-update")
-    {
-      o.parameters.iterationsPerUpdate = parseInteger(arg, value(i));
-    }
-    else if (arg == "--update-patience")
-    {
-      o.parameters.updatePatience = parseInteger(arg, value(i));
-    }
-    else if (arg == "--update-tolerance")
-    {
-      o.parameters.updateTolerance = parseNumber(arg, value(i));
-    }
-    else if (arg == "--radius-damping")
-    {
-      o.parameters.radiusDamping = parseNumber(arg, value(i));
-    }
-    else if (arg == "--target-error")
-    {
-      o.target.maxError = parseNumber(arg, value(i));
-    }
-    else if (arg == "--target-mean")
-    {
-      o.target.meanError = parseNumber(arg, value(i));
-    }
-    else if (arg == "--max-spheres")
-    {
-      o.target.maxSpheres = parseInteger(arg, value(i));
-    }
-    else if (arg == "--update-rule")
-    {
-      o.parameters.updateRule = dmat::parseCorrespondenceRule(value(i));
-    }
-    else if (arg == "--frame-start")
-    {
-      o.parameters.frameStart = dmat::parseFrameStart(value(i));
-    }
     else if (arg == "--out")
     {
       o.out = value(i);
@@ -335,7 +349,7 @@ Options parseOptions(int argc, char** argv)
     {
       o.quiet = true;
     }
-    else
+    else if (!parseFitOption(arg, [&]() { return value(i); }, o.parameters, o.target))
     {
       usageError("unknown argument '" + arg + "'");
     }
@@ -447,6 +461,48 @@ void writeOutputs(const Options& o, const dmat::MedialMesh& reference,
   errors.commit();
 }
 
+/// The human-readable report of a fit (without --quiet): the reference
+/// medial mesh, the per-frame table and, with a target, the refinement's.
+void printReport(const Options& o, int frameCount, const dmat::RefinedSequence& refined)
+{
+  const dmat::MedialMesh& reference = refined.reference;
+  const dmat::SequenceResult& result = refined.fit;
+  std::printf("reference medial mesh: %d spheres, %zu primitives; %zu vertices, %d frames, "
+              "reference frame %d, bounding-box diagonal %.6g\n",
+    reference.sphereCount(), result.primitives.size(), result.correspondences.size(),
+    frameCount, o.referenceFrame, result.referenceDiagonal);
+  std::printf("unfitted reference mesh on frame %d: mean %.4e rms %.4e max %.4e\n",
+    o.referenceFrame, result.unfittedReferenceErrors.mean, result.unfittedReferenceErrors.rms,
+    result.unfittedReferenceErrors.max);
+  std::printf("%6s %12s %12s %12s %6s %6s %14s %6s %8s %6s %11s\n", "frame", "mean", "rms",
+    "max", "it1", "it2", "energy", "bound", "stage2", "rounds", "start");
+  int dropped = 0;
+  for (const dmat::FrameResult& f : result.frames)
+  {
+    std::printf("%6d %12.4e %12.4e %12.4e %6d %6d %14.6e %6d %8s %3d/%-2d %11s\n", f.frame,
+      f.errors.mean, f.errors.rms, f.errors.max, f.stage1Iterations, f.stage2Iterations,
+      f.energy, f.radiiAtBound, f.stage2Rejected ? "dropped" : "kept", f.keptRound + 1,
+      f.rounds, dmat::frameStartName(f.start));
+    dropped += f.stage2Rejected;
+  }
+  if (dropped > 0)
+  {
+    std::printf("stage 2 ran away on %d frames, which keep their stage-1 fit\n", dropped);
+  }
+  if (o.target.any())
+  {
+    std::printf("refinement (errors: fractions of the diagonal, over the frames):\n");
+    std::printf("%8s %12s %12s %12s %12s %9s\n", "spheres", "mean avg", "mean worst",
+      "max avg", "max worst", "fit_s");
+    for (const dmat::RefinementStep& step : refined.steps)
+    {
+      std::printf("%8d %12.4e %12.4e %12.4e %12.4e %9.3f\n", step.spheres, step.averageMean,
+        step.worstMean, step.averageMax, step.worstMax, step.seconds);
+    }
+    std::printf("refinement: %s\n", refined.message.c_str());
+  }
+}
+
 int run(int argc, char** argv)
 {
   using Clock = std::chrono::steady_clock;
@@ -551,40 +607,7 @@ int run(int argc, char** argv)
   }
   if (!o.quiet)
   {
-    std::printf("reference medial mesh: %d spheres, %zu primitives; %zu vertices, %d frames, "
-                "reference frame %d, bounding-box diagonal %.6g\n",
-      reference.sphereCount(), result.primitives.size(), result.correspondences.size(),
-      source.frameCount, o.referenceFrame, result.referenceDiagonal);
-    std::printf("unfitted reference mesh on frame %d: mean %.4e rms %.4e max %.4e\n",
-      o.referenceFrame, result.unfittedReferenceErrors.mean, result.unfittedReferenceErrors.rms,
-      result.unfittedReferenceErrors.max);
-    std::printf("%6s %12s %12s %12s %6s %6s %14s %6s %8s %6s %11s\n", "frame", "mean", "rms",
-      "max", "it1", "it2", "energy", "bound", "stage2", "rounds", "start");
-    int dropped = 0;
-    for (const dmat::FrameResult& f : result.frames)
-    {
-      std::printf("%6d %12.4e %12.4e %12.4e %6d %6d %14.6e %6d %8s %3d/%-2d %11s\n", f.frame,
-        f.errors.mean, f.errors.rms, f.errors.max, f.stage1Iterations, f.stage2Iterations,
-        f.energy, f.radiiAtBound, f.stage2Rejected ? "dropped" : "kept", f.keptRound + 1,
-        f.rounds, dmat::frameStartName(f.start));
-      dropped += f.stage2Rejected;
-    }
-    if (dropped > 0)
-    {
-      std::printf("stage 2 ran away on %d frames, which keep their stage-1 fit\n", dropped);
-    }
-    if (o.target.any())
-    {
-      std::printf("refinement (errors: fractions of the diagonal, over the frames):\n");
-      std::printf("%8s %12s %12s %12s %12s %9s\n", "spheres", "mean avg", "mean worst",
-        "max avg", "max worst", "fit_s");
-      for (const dmat::RefinementStep& step : refined.steps)
-      {
-        std::printf("%8d %12.4e %12.4e %12.4e %12.4e %9.3f\n", step.spheres, step.averageMean,
-          step.worstMean, step.averageMax, step.worstMax, step.seconds);
-      }
-      std::printf("refinement: %s\n", refined.message.c_str());
-    }
+    printReport(o, source.frameCount, refined);
   }
   if (o.target.any() && !refined.targetMet)
   {
