@@ -139,6 +139,9 @@ struct FitCache
   /// Every time step's surface: scrubbing serves them without asking
   /// upstream for the frame again.
   dmat_vtk::FrameSurfaces surfaces;
+  /// With a target: spheres against error, one step per refinement round
+  /// (the first the unrefined fit); empty without one.
+  std::vector<dmat::RefinementStep> refinementSteps;
   /// The 99th percentile of all frames' vertex errors, in % of the diagonal.
   double percentile99 = 0.0;
 };
@@ -765,6 +768,7 @@ void vtkDeformableMedialMesh::CompleteFit()
   {
     in.cache.reference = std::move(in.passes.refined->reference);
     in.cache.result = std::move(in.passes.refined->fit);
+    in.cache.refinementSteps = std::move(in.passes.refined->steps);
   }
   else
   {
@@ -976,6 +980,35 @@ void vtkDeformableMedialMesh::FillFrameErrorsOutput(vtkTable* output) const
     maxPercentColumn->SetValue(k, 100.0 * f.errors.max);
   }
   output->GetFieldData()->AddArray(fitCountArray(this->FitCount));
+  this->AddRefinementSteps(output->GetFieldData());
+}
+
+void vtkDeformableMedialMesh::AddRefinementSteps(vtkFieldData* fieldData) const
+{
+  const std::vector<dmat::RefinementStep>& steps = this->Internal->cache.refinementSteps;
+  if (steps.empty())
+  {
+    return;
+  }
+  const auto add = [&](auto array, const char* name, auto value) {
+    array->SetName(name);
+    array->SetNumberOfTuples(static_cast<vtkIdType>(steps.size()));
+    for (std::size_t i = 0; i < steps.size(); ++i)
+    {
+      array->SetValue(static_cast<vtkIdType>(i), value(steps[i]));
+    }
+    fieldData->AddArray(array);
+  };
+  using Step = dmat::RefinementStep;
+  add(vtkSmartPointer<vtkIntArray>::New(), "RefinementSpheres", [](const Step& s) { return s.spheres; });
+  add(vtkSmartPointer<vtkDoubleArray>::New(), "RefinementMeanAverage",
+    [](const Step& s) { return s.averageMean; });
+  add(vtkSmartPointer<vtkDoubleArray>::New(), "RefinementMeanWorst",
+    [](const Step& s) { return s.worstMean; });
+  add(vtkSmartPointer<vtkDoubleArray>::New(), "RefinementMaxAverage",
+    [](const Step& s) { return s.averageMax; });
+  add(vtkSmartPointer<vtkDoubleArray>::New(), "RefinementMaxWorst",
+    [](const Step& s) { return s.worstMax; });
 }
 
 void vtkDeformableMedialMesh::PrintSelf(ostream& os, vtkIndent indent)

@@ -21,8 +21,9 @@
 // (the 99th percentile of the vertex errors over all frames, in %: one colour
 // range for the whole sequence); port 2, a vtkTable with one row per time
 // step (Frame, Time, MeanError, RMSError, MaxError, Iterations, Energy,
-// Stage2Dropped, MeanErrorPercent, RMSErrorPercent, MaxErrorPercent). All
-// three carry field data "FitCount". After an error the outputs are empty
+// Stage2Dropped, MeanErrorPercent, RMSErrorPercent, MaxErrorPercent; with a
+// refinement target, field data with its spheres against error per round,
+// AddRefinementSteps). All three carry field data "FitCount". After an error the outputs are empty
 // (and the request succeeds, so that views show nothing rather than the
 // last picture); the error is reported through VTK's error mechanism.
 //
@@ -47,6 +48,7 @@
 #include <memory>
 #include <string>
 
+class vtkFieldData;
 class vtkTable;
 namespace dmat
 {
@@ -193,6 +195,11 @@ private:
   void FillMedialMeshOutput(vtkPolyData* output) const;
   void FillSurfaceOutput(vtkPolyData* output, vtkPolyData* surface) const;
   void FillFrameErrorsOutput(vtkTable* output) const;
+  /// With a target, the spheres-against-error table of the refinement as
+  /// field data of Frame Errors (one value per round, the first the
+  /// unrefined fit): RefinementSpheres, RefinementMeanAverage,
+  /// RefinementMeanWorst, RefinementMaxAverage, RefinementMaxWorst.
+  void AddRefinementSteps(vtkFieldData* fieldData) const;
 
   struct Internals;
   std::unique_ptr<Internals> Internal;

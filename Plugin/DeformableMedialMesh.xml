@@ -19,6 +19,9 @@
         with one row per time step: Frame, Time, MeanError, RMSError, MaxError (fractions of the
         diagonal), Iterations, Energy, Stage2Dropped, and MeanErrorPercent, RMSErrorPercent,
         MaxErrorPercent; the GUI shows it as a line chart of the mean and max error in %.
+        With a Target Error, its field data holds the refinement's spheres against error, one
+        value per round (RefinementSpheres, RefinementMeanAverage, RefinementMeanWorst,
+        RefinementMaxAverage, RefinementMaxWorst; the Spreadsheet view's Field Data).
         The first update fits the whole sequence; moving the time slider afterwards only looks
         the cached fit up (the outputs' field data FitCount counts fits). Changing a property or
         the input fits again. After an error the outputs are empty.

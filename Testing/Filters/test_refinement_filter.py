@@ -2,7 +2,8 @@
 MaximumNumberOfSpheres; issue 14, item 4) against dmat-fit's on the bending
 tube from its 3-sphere reference: the same refined medial mesh (sphere count,
 every frame's spheres) and the same frame errors, the target met on every
-frame, one connectivity over the time steps, scrubbing without a refit; a
+frame, one connectivity over the time steps, the spheres-against-error table
+(field data of Frame Errors) equal to dmat-fit's, scrubbing without a refit; a
 budget too small stops with a warning that says so; bad values are errors
 that name the property.
 
@@ -79,6 +80,24 @@ def main():
             assert table.GetColumnByName("MaxError").GetValue(k) <= TARGET, k
             assert mesh.GetFieldData().GetArray("FitCount").GetValue(0) == 1
         assert len(counts) == 1, counts  # one connectivity over the time steps
+    # The spheres-against-error table, as field data of Frame Errors, is
+    # dmat-fit's refinement table (printed to 5 significant digits).
+    out = subprocess.run([DMAT_FIT, "--frames", *frames, "--medial", t.tube_reference(),
+                          "--target-error", str(TARGET), "--max-spheres", str(BUDGET)],
+                         check=True, capture_output=True, text=True).stdout
+    printed = out[out.index("refinement (errors"):].splitlines()[2:]
+    printed = [l.split() for l in printed if l.strip() and l.split()[0].isdigit()]
+    fields = table.GetFieldData()
+    rounds = fields.GetArray("RefinementSpheres")
+    assert rounds is not None and rounds.GetNumberOfTuples() == len(printed) >= 2, printed
+    for i, row in enumerate(printed):
+        assert rounds.GetValue(i) == int(row[0]), (i, rounds.GetValue(i), row)
+        for column, name in enumerate(("RefinementMeanAverage", "RefinementMeanWorst",
+                                       "RefinementMaxAverage", "RefinementMaxWorst"), start=1):
+            got = fields.GetArray(name).GetValue(i)
+            assert close(got, float(row[column]), 1e-4), (i, name, got, row)
+    print("   refinement table (%d rounds, spheres %s) equal to dmat-fit's"
+          % (len(printed), [int(r[0]) for r in printed]))
     spheres = counts.pop()[0]
     assert spheres > 3, spheres
     fit.UpdatePropertyInformation()
@@ -119,6 +138,7 @@ def main():
     fit.TargetError = 0.0
     fit.UpdatePipeline(steps[0])
     assert sm.Fetch(fit, idx=0).GetNumberOfPoints() == 3
+    assert sm.Fetch(fit, idx=2).GetFieldData().GetArray("RefinementSpheres") is None
     fit.UpdatePropertyInformation()
     assert "refined" not in fit.GetProperty("ReferenceInUse").GetElement(0)
     for proxy in (fit, ma, reader):
