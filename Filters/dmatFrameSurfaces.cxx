@@ -44,12 +44,6 @@ void FrameSurfaces::keep(int frame, vtkPolyData* surface)
   frames_[static_cast<std::size_t>(frame)] = kept;
 }
 
-bool FrameSurfaces::complete() const
-{
-  return cells_ && !frames_.empty() &&
-    std::all_of(frames_.begin(), frames_.end(), [](const auto& f) { return f != nullptr; });
-}
-
 vtkSmartPointer<vtkPolyData> FrameSurfaces::surface(int frame) const
 {
   if (!cells_ || frame < 0 || frame >= static_cast<int>(frames_.size()) ||

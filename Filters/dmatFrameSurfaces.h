@@ -22,8 +22,6 @@ public:
   /// Keeps frame k's surface: its points, point and field data; the cells of
   /// the first frame kept.
   void keep(int frame, vtkPolyData* surface);
-  /// True when every frame has been kept.
-  bool complete() const;
   /// Frame k as it was kept (the cells shared with the other frames), or
   /// nullptr when it was not kept.
   vtkSmartPointer<vtkPolyData> surface(int frame) const;
