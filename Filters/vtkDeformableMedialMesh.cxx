@@ -1,6 +1,7 @@
 #include "vtkDeformableMedialMesh.h"
 
 #include "dmatFrameSurfaces.h"
+#include "dmatPieceGathering.h"
 #include "dmatSurfaceExtraction.h"
 #include "dmatVTKConversion.h"
 #include "vtkMultiPassExecutive.h"
@@ -110,6 +111,10 @@ struct FitPasses
   int referenceFrame = 0;
   std::vector<double> extents; ///< of the frames surveyed so far
   bool distributionChecked = false; ///< the one MPI reduction of a fit is done
+  /// The surface is split over the MPI ranks: every pass gathers it whole on
+  /// the first rank (SplitPass), and each rank keeps its own piece here.
+  bool split = false;
+  std::vector<vtkSmartPointer<vtkPolyData>> pieces;
   dmat::MedialMesh reference;
   std::unique_ptr<dmat::SequenceFit> sequence; ///< without a target
   std::unique_ptr<dmat::RefinedSequence> refined; ///< with one, after the last pass
@@ -132,8 +137,15 @@ struct FitCache
   bool valid = false;
   vtkMTimeType key = 0;
   std::string error; ///< non-empty: the fit failed with this message
-  /// An MPI rank after the first with an empty piece: empty outputs, no error.
+  /// An MPI rank after the first with an empty piece (or whose split fit
+  /// failed on the first rank, which reports it): empty outputs, no error.
   bool emptyPiece = false;
+  /// A split fit (FitPasses::split): each rank serves its own piece of every
+  /// time step, its vertex errors looked up by global point id; the medial
+  /// mesh and the table are on the first rank only (`follower` elsewhere).
+  bool split = false;
+  bool follower = false;
+  std::vector<vtkSmartPointer<vtkPolyData>> pieces;
   dmat::MedialMesh reference;
   dmat::SequenceResult result;
   /// Every time step's surface: scrubbing serves them without asking
@@ -527,35 +539,28 @@ vtkDeformableMedialMesh::PassOutcome vtkDeformableMedialMesh::FitPass(
 {
   Internals& in = *this->Internal;
   FitPasses& passes = in.passes;
-  const int frame = passes.frame();
   std::string error;
   vtkSmartPointer<vtkPolyData> input = inputSurface(inputVector[0], error);
   // Under MPI (pvbatch, pvserver) each rank is asked for its piece. A serial
   // reader (OBJ, .pvd of single pieces) gives rank 0 the whole surface and
   // the others nothing: they have nothing to fit and say nothing. A surface
-  // split over the ranks is not fitted piece by piece (that would be a wrong
-  // answer): on the first pass every rank learns (one reduction) whether a
-  // rank after the first holds points, and then all of them stop with the
-  // reason together (a rank that went on would wait for the others'
-  // redistribution forever).
+  // split over the ranks (a distributed reader, Redistribute DataSet) is not
+  // fitted piece by piece (that would be a wrong answer): on the first pass
+  // every rank learns (one reduction) whether a rank after the first holds
+  // points, and if one does every pass gathers the pieces whole onto the
+  // first rank (SplitPass).
   const int piece = this->GetOutputInformation(0)->Get(
     vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER());
-  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
-  if (!passes.distributionChecked && controller && controller->GetNumberOfProcesses() > 1)
+  if (!passes.distributionChecked)
   {
     passes.distributionChecked = true;
-    const double mine = piece > 0 && input ? static_cast<double>(input->GetNumberOfPoints()) : 0.0;
-    double elsewhere = 0.0;
-    controller->AllReduce(&mine, &elsewhere, 1, vtkCommunicator::MAX_OP);
-    if (elsewhere > 0.0)
-    {
-      this->EndFitWithError("Input time step " + std::to_string(frame) +
-        ": the surface is split over the MPI ranks (a rank after the first holds " +
-        std::to_string(static_cast<long long>(elsewhere)) +
-        " points): the fit needs the whole surface on the first rank (read it with a serial "
-        "reader, or do not redistribute it before this filter)");
-      return PassOutcome::Failed;
-    }
+    passes.split = dmat_vtk::isSplitOverRanks(
+      vtkMultiProcessController::GetGlobalController(), piece, input);
+    passes.pieces.assign(static_cast<std::size_t>(in.frameCount()), nullptr);
+  }
+  if (passes.split)
+  {
+    return this->SplitPass(input, vtkPolyData::GetData(inputVector[1], 0));
   }
   if (dmat_vtk::isEmptyLaterPiece(this->GetOutputInformation(0), input))
   {
@@ -566,6 +571,16 @@ vtkDeformableMedialMesh::PassOutcome vtkDeformableMedialMesh::FitPass(
     in.cache.emptyPiece = true;
     return PassOutcome::Failed;
   }
+  return this->FitSurface(input, error, vtkPolyData::GetData(inputVector[1], 0));
+}
+
+vtkDeformableMedialMesh::PassOutcome vtkDeformableMedialMesh::FitSurface(
+  vtkPolyData* input, const std::string& inputError, vtkPolyData* referenceInput)
+{
+  Internals& in = *this->Internal;
+  FitPasses& passes = in.passes;
+  const int frame = passes.frame();
+  std::string error = inputError;
   dmat::TriangleSurface surface;
   if (!input || !dmat_vtk::toTriangleSurface(input, surface, error))
   {
@@ -591,7 +606,7 @@ vtkDeformableMedialMesh::PassOutcome vtkDeformableMedialMesh::FitPass(
     if (passes.next == 0)
     {
       // The reference frame's pass sets the fit up.
-      passes.reference = referenceMedialMesh(vtkPolyData::GetData(inputVector[1], 0),
+      passes.reference = referenceMedialMesh(referenceInput,
         this->ReferenceMedialMeshFileName, surface, passes.referenceFrame, this->NumberOfSpheres,
         cancelled, this->ReferenceInUse);
       if (this->AutomaticReferenceFrame)
@@ -633,6 +648,127 @@ vtkDeformableMedialMesh::PassOutcome vtkDeformableMedialMesh::FitPass(
     return PassOutcome::NextPass;
   }
   return this->Refines() ? this->FitToTarget() : PassOutcome::Completed;
+}
+
+vtkDeformableMedialMesh::PassOutcome vtkDeformableMedialMesh::SplitPass(
+  vtkPolyData* piece, vtkPolyData* referenceInput)
+{
+  Internals& in = *this->Internal;
+  FitPasses& passes = in.passes;
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  const bool first = controller->GetLocalProcessId() == 0;
+  const int frame = passes.frame();
+  // The piece is what this rank serves of the time step once the fit is
+  // done; its cells may change from frame to frame, so it is kept whole.
+  auto kept = vtkSmartPointer<vtkPolyData>::New();
+  if (piece)
+  {
+    kept->DeepCopy(piece);
+  }
+  passes.pieces[static_cast<std::size_t>(frame)] = kept;
+  std::string error;
+  vtkSmartPointer<vtkPolyData> whole = dmat_vtk::gatherWholeSurface(controller, piece, error);
+  PassOutcome outcome = PassOutcome::NextPass;
+  if (first)
+  {
+    if (whole)
+    {
+      outcome = this->FitSurface(whole, "", referenceInput);
+    }
+    else
+    {
+      this->EndFitWithError("Input time step " + std::to_string(frame) +
+        ": the surface is split over the MPI ranks and its pieces do not join: " + error);
+      outcome = PassOutcome::Failed;
+    }
+  }
+  // Every rank runs the first rank's passes: the same time steps in the same
+  // order (which the automatic reference frame changes after its survey),
+  // and the same end.
+  int state[3] = {static_cast<int>(outcome), passes.referenceFrame, static_cast<int>(passes.next)};
+  controller->Broadcast(state, 3, 0);
+  if (first)
+  {
+    return outcome;
+  }
+  outcome = static_cast<PassOutcome>(state[0]);
+  switch (outcome)
+  {
+    case PassOutcome::NextPass:
+      if (state[1] != passes.referenceFrame)
+      {
+        passes.referenceFrame = state[1];
+        passes.order = dmat::fitOrder(state[1], in.frameCount());
+      }
+      passes.next = static_cast<std::size_t>(state[2]);
+      break;
+    case PassOutcome::Completed:
+      break;
+    case PassOutcome::Aborted:
+    case PassOutcome::Failed:
+      // The first rank reports why; this one ends with empty outputs.
+      in.passes = FitPasses{};
+      in.cache = FitCache{};
+      in.cache.valid = outcome == PassOutcome::Failed;
+      in.cache.key = pipelineKey(this);
+      in.cache.emptyPiece = true;
+      if (outcome == PassOutcome::Aborted)
+      {
+        this->SetAbortExecute(0);
+      }
+      outcome = PassOutcome::Failed;
+      break;
+  }
+  return outcome;
+}
+
+void vtkDeformableMedialMesh::ShareSplitResult()
+{
+  Internals& in = *this->Internal;
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  const bool first = controller->GetLocalProcessId() == 0;
+  dmat::SequenceResult& result = in.cache.result;
+  long long sizes[2] = {static_cast<long long>(result.frames.size()),
+    static_cast<long long>(result.correspondences.size())};
+  controller->Broadcast(sizes, 2, 0);
+  const std::size_t frames = static_cast<std::size_t>(sizes[0]);
+  const std::size_t vertices = static_cast<std::size_t>(sizes[1]);
+  std::vector<double> errors(frames * vertices + 2);
+  std::vector<int> primitives(vertices);
+  if (first)
+  {
+    for (std::size_t k = 0; k < frames; ++k)
+    {
+      std::copy(result.frames[k].vertexErrors.begin(), result.frames[k].vertexErrors.end(),
+        errors.begin() + static_cast<std::ptrdiff_t>(k * vertices));
+    }
+    errors[frames * vertices] = result.referenceDiagonal;
+    errors[frames * vertices + 1] = in.cache.percentile99;
+    for (std::size_t i = 0; i < vertices; ++i)
+    {
+      primitives[i] = result.correspondences[i].primitive;
+    }
+  }
+  controller->Broadcast(errors.data(), static_cast<vtkIdType>(errors.size()), 0);
+  controller->Broadcast(primitives.data(), static_cast<vtkIdType>(vertices), 0);
+  if (first)
+  {
+    return;
+  }
+  // What a rank after the first serves: its pieces' vertex errors.
+  result.frames.assign(frames, dmat::FrameResult{});
+  for (std::size_t k = 0; k < frames; ++k)
+  {
+    const auto begin = errors.begin() + static_cast<std::ptrdiff_t>(k * vertices);
+    result.frames[k].vertexErrors.assign(begin, begin + static_cast<std::ptrdiff_t>(vertices));
+  }
+  result.referenceDiagonal = errors[frames * vertices];
+  in.cache.percentile99 = errors[frames * vertices + 1];
+  result.correspondences.assign(vertices, dmat::Correspondence{});
+  for (std::size_t i = 0; i < vertices; ++i)
+  {
+    result.correspondences[i].primitive = primitives[i];
+  }
 }
 
 vtkDeformableMedialMesh::PassOutcome vtkDeformableMedialMesh::FitToTarget()
@@ -770,13 +906,22 @@ void vtkDeformableMedialMesh::CompleteFit()
     in.cache.result = std::move(in.passes.refined->fit);
     in.cache.refinementSteps = std::move(in.passes.refined->steps);
   }
-  else
+  else if (in.passes.sequence)
   {
     in.cache.reference = std::move(in.passes.reference);
     in.cache.result = in.passes.sequence->takeResult();
   }
   in.cache.surfaces = std::move(in.passes.surfaces);
   in.cache.percentile99 = 100.0 * sequencePercentile99(in.cache.result);
+  if (in.passes.split)
+  {
+    // The first rank fitted; every rank serves its own pieces.
+    in.cache.split = true;
+    in.cache.follower =
+      vtkMultiProcessController::GetGlobalController()->GetLocalProcessId() != 0;
+    in.cache.pieces = std::move(in.passes.pieces);
+    this->ShareSplitResult();
+  }
   in.passes = FitPasses{};
   ++this->FitCount;
   // Consumers of the ports not asked for in this update may hold what an
@@ -872,7 +1017,17 @@ int vtkDeformableMedialMesh::RequestData(
     vtkTable::GetData(outputVector, 2)->Initialize();
     return 1;
   }
-  vtkSmartPointer<vtkPolyData> surface = in.cache.surfaces.surface(in.requestedIndex);
+  vtkSmartPointer<vtkPolyData> surface = in.cache.split
+    ? in.cache.pieces.at(static_cast<std::size_t>(in.requestedIndex))
+    : in.cache.surfaces.surface(in.requestedIndex);
+  if (in.cache.follower)
+  {
+    // A split fit: the medial mesh and the table are the first rank's.
+    vtkPolyData::GetData(outputVector, 0)->Initialize();
+    this->FillSurfaceOutput(vtkPolyData::GetData(outputVector, 1), surface);
+    vtkTable::GetData(outputVector, 2)->Initialize();
+    return 1;
+  }
   if (!surface)
   {
     // Every fit pass keeps its surface; not reached unless that breaks.
@@ -903,7 +1058,15 @@ void vtkDeformableMedialMesh::FillSurfaceOutput(vtkPolyData* output, vtkPolyData
   const dmat::SequenceResult& result = in.cache.result;
   const dmat::FrameResult& fitted = result.frames.at(in.requestedIndex);
   output->ShallowCopy(surface);
-  const vtkIdType n = static_cast<vtkIdType>(fitted.vertexErrors.size());
+  // A split fit's piece: its points' errors are those of their global ids.
+  const std::vector<long long> globalIds =
+    in.cache.split ? dmat_vtk::globalPointIds(surface) : std::vector<long long>{};
+  const auto vertexOf = [&globalIds](vtkIdType i) {
+    return globalIds.empty() ? static_cast<std::size_t>(i)
+                             : static_cast<std::size_t>(globalIds[static_cast<std::size_t>(i)]);
+  };
+  const vtkIdType n = in.cache.split ? surface->GetNumberOfPoints()
+                                     : static_cast<vtkIdType>(fitted.vertexErrors.size());
   auto absolute = vtkSmartPointer<vtkDoubleArray>::New();
   absolute->SetName("ReconstructionError");
   absolute->SetNumberOfTuples(n);
@@ -918,10 +1081,11 @@ void vtkDeformableMedialMesh::FillSurfaceOutput(vtkPolyData* output, vtkPolyData
   primitive->SetNumberOfTuples(n);
   for (vtkIdType i = 0; i < n; ++i)
   {
-    absolute->SetValue(i, fitted.vertexErrors[i]);
-    relative->SetValue(i, fitted.vertexErrors[i] / result.referenceDiagonal);
-    percent->SetValue(i, 100.0 * (fitted.vertexErrors[i] / result.referenceDiagonal));
-    primitive->SetValue(i, result.correspondences[i].primitive);
+    const std::size_t v = vertexOf(i);
+    absolute->SetValue(i, fitted.vertexErrors[v]);
+    relative->SetValue(i, fitted.vertexErrors[v] / result.referenceDiagonal);
+    percent->SetValue(i, 100.0 * (fitted.vertexErrors[v] / result.referenceDiagonal));
+    primitive->SetValue(i, result.correspondences[v].primitive);
   }
   output->GetPointData()->AddArray(absolute);
   output->GetPointData()->AddArray(primitive);

@@ -167,6 +167,17 @@ private:
   };
   void BeginFit();
   PassOutcome FitPass(vtkInformationVector** inputVector);
+  /// The pass's fit of the whole surface `input` (nullptr: `inputError`);
+  /// `referenceInput` is the ReferenceMedialMesh input's data, if any.
+  PassOutcome FitSurface(
+    vtkPolyData* input, const std::string& inputError, vtkPolyData* referenceInput);
+  /// A pass over a surface split over the MPI ranks (collective): the pieces
+  /// are gathered whole onto the first rank, which fits them (FitSurface);
+  /// every rank keeps its own piece and follows the first rank's outcome.
+  PassOutcome SplitPass(vtkPolyData* piece, vtkPolyData* referenceInput);
+  /// After a split fit (collective): the first rank's vertex errors and
+  /// primitives to every rank, which serves its own pieces with them.
+  void ShareSplitResult();
   /// AutomaticReferenceFrame's pass over one time step (before the fit's).
   PassOutcome SurveyPass(const dmat::TriangleSurface& surface);
   /// With a target (TargetError, TargetMeanError) the passes only keep the

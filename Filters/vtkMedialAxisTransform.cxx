@@ -1,5 +1,7 @@
 #include "vtkMedialAxisTransform.h"
 
+#include "dmatPieceGathering.h"
+#include "dmatSurfaceExtraction.h"
 #include "dmatVTKConversion.h"
 #include "vtkMultiPassExecutive.h"
 
@@ -15,9 +17,11 @@
 
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
+#include <vtkMultiProcessController.h>
 #include <vtkNew.h>
 #include <vtkObjectFactory.h>
 #include <vtkPolyData.h>
+#include <vtkStreamingDemandDrivenPipeline.h>
 
 vtkStandardNewMacro(vtkMedialAxisTransform);
 
@@ -28,23 +32,52 @@ vtkExecutive* vtkMedialAxisTransform::CreateDefaultExecutive()
 
 int vtkMedialAxisTransform::FillInputPortInformation(int, vtkInformation* info)
 {
+  // A volume mesh or a multiblock gives its outer surface, as for the fit;
+  // Redistribute DataSet's pieces are unstructured grids.
   info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPolyData");
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkUnstructuredGrid");
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkCompositeDataSet");
   return 1;
 }
 
 int vtkMedialAxisTransform::RequestData(
   vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
+  vtkDataObject* data = vtkDataObject::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
-  if (dmat_vtk::isEmptyLaterPiece(outputVector->GetInformationObject(0), input))
+  std::string error;
+  bool extracted = false;
+  vtkSmartPointer<vtkPolyData> input = dmat_vtk::triangleSurfaceOf(data, extracted, error);
+  // Under MPI a surface split over the ranks (a distributed reader,
+  // Redistribute DataSet) is gathered whole onto the first rank, which
+  // transforms it; the other ranks' outputs stay empty. Every rank takes part
+  // in the reduction and the gather, before anything can return early.
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  const int piece = outputVector->GetInformationObject(0)->Get(
+    vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER());
+  if (dmat_vtk::isSplitOverRanks(controller, piece, input))
+  {
+    input = dmat_vtk::gatherWholeSurface(controller, input, error);
+    if (controller->GetLocalProcessId() != 0)
+    {
+      output->Initialize();
+      return 1;
+    }
+    if (!input)
+    {
+      vtkErrorMacro("Input: the surface is split over the MPI ranks and its pieces do not join: "
+        << error);
+      output->Initialize();
+      return 1;
+    }
+  }
+  else if (dmat_vtk::isEmptyLaterPiece(outputVector->GetInformationObject(0), input))
   {
     output->Initialize();
     return 1;
   }
   dmat::TriangleSurface points;
-  std::string error;
-  if (!dmat_vtk::toTriangleSurface(input, points, error))
+  if (!input || !dmat_vtk::toTriangleSurface(input, points, error))
   {
     vtkErrorMacro("Input: " << error);
     return 0;

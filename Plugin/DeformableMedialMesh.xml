@@ -42,6 +42,11 @@
           or multiblock dataset (an Exodus file, a .pvd of .vtu files), whose outer surface is
           taken with its blocks merged. Polygons are triangulated. A surface that is not closed
           (more than 1 % of its edges on a boundary, or an edge of three triangles) is an error.
+          Under MPI (pvbatch, pvserver) the surface may sit on the first rank (a serial reader) or
+          be split over the ranks (a distributed reader, Redistribute DataSet): then every time
+          step's pieces are gathered whole onto the first rank by their global point ids (give the
+          unsplit surface Generate Global Ids before it is split), the first rank fits, and each
+          rank's Surface Error is its own piece with its points' errors.
         </Documentation>
       </InputProperty>
       <InputProperty name="ReferenceMedialMesh" command="SetInputConnection" port_index="1"

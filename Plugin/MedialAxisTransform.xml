@@ -20,8 +20,13 @@
         </ProxyGroupDomain>
         <DataTypeDomain name="input_type">
           <DataType value="vtkPolyData" />
+          <DataType value="vtkUnstructuredGrid" />
+          <DataType value="vtkCompositeDataSet" />
         </DataTypeDomain>
-        <Documentation>A closed triangle surface.</Documentation>
+        <Documentation>A closed triangle surface (a volume mesh or a multiblock gives its outer
+          surface). Under MPI a surface split over the ranks (a distributed reader, Redistribute
+          DataSet) is gathered whole onto the first rank by its global point ids (Generate Global
+          Ids on the unsplit surface gives them).</Documentation>
       </InputProperty>
       <IntVectorProperty name="NumberOfSpheres" command="SetNumberOfSpheres" number_of_elements="1"
                          default_values="200">

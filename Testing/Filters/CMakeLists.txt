@@ -36,6 +36,13 @@ function(dmat_add_pvpython_test name script)
   endif()
 endfunction()
 
+# GoogleTest of the Filters module's own code (no ParaView session needed).
+add_executable(test_piece_gathering test_piece_gathering.cxx)
+target_link_libraries(test_piece_gathering PRIVATE DMAT::Filters VTK::FiltersSources
+  VTK::CommonDataModel GTest::gtest_main)
+target_include_directories(test_piece_gathering PRIVATE ${PROJECT_SOURCE_DIR}/Filters)
+gtest_discover_tests(test_piece_gathering DISCOVERY_TIMEOUT 60 TEST_PREFIX Filters.)
+
 dmat_add_pvpython_test(Filters.Envelope test_envelope.py)
 dmat_add_pvpython_test(Filters.Pipeline test_pipeline.py)
 dmat_add_pvpython_test(Filters.BadInput test_bad_input.py)
