@@ -8,6 +8,7 @@ set(classes
   vtkMedialMeshReader
   vtkMedialMeshWriter
   vtkTriangleOBJReader
+  vtkReferenceFrameSweep
 )
 vtk_module_add_module(DMAT::Filters
   FORCE_STATIC # built into the plugin library: one .so to load

@@ -13,4 +13,8 @@ if __name__ == "__main__":
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     from dmat_study.cli import main
 
-    sys.exit(main())
+    status = main()
+    # Success ends the script normally: under mpiexec pvbatch a sys.exit skips
+    # MPI's finalize, and mpiexec reports an abort (exit 1) for a good run.
+    if status:
+        sys.exit(status)

@@ -1,7 +1,8 @@
 """The filters on ParaView's MPI ranks (issue 12, item 1): `mpiexec -n 2
 pvbatch` with Deformable Medial Mesh (its own reference, the automatic
 reference frame, a Medial Axis Transform as its reference input), Medial Axis
-Transform and Medial Mesh Envelope on Data/creature gives the outputs of one
+Transform, Medial Mesh Envelope and Reference Frame Sweep (whose jobs must run
+on both ranks, and whose rows are the fit's) on Data/creature gives the outputs of one
 process, to the last digit, both for the surface on the first rank (a serial
 reader) and for the surface split over the ranks (Generate Global Ids, then
 Redistribute DataSet, whose pieces change from frame to frame): Frame Errors,
@@ -61,7 +62,8 @@ def points_of(data):
 def worker(out, mode):
     from paraview import servermanager as sm
     from paraview.simple import (DeformableMedialMesh, GenerateGlobalIds, MedialAxisTransform,
-                                 MedialMeshEnvelope, OpenDataFile, RedistributeDataSet)
+                                 MedialMeshEnvelope, OpenDataFile, RedistributeDataSet,
+                                 ReferenceFrameSweep)
     reader = OpenDataFile(CREATURE)
     times = list(reader.TimestepValues)
     if mode == "serial":
@@ -89,6 +91,21 @@ def worker(out, mode):
         envelope = MedialMeshEnvelope(Input=mat)
         envelope.UpdatePipeline(times[2])
         result["envelope_points"] = sm.Fetch(envelope).GetNumberOfPoints()
+        # The sweep: its jobs spread over the ranks, the rows the fit's.
+        sweep = ReferenceFrameSweep(Input=source, ReferenceFrames=[0, 5], BaselineStride=12,
+                                    NumberOfSpheres=100)
+        sweep.UpdatePipeline()
+        fits, base = sm.Fetch(sweep, idx=0), sm.Fetch(sweep, idx=1)
+        result["sweep"] = [[fits.GetColumnByName(n).GetValue(i) for n in
+                            ("ReferenceFrame", "Frame", "MeanError", "MaxError", "Iterations")]
+                           for i in range(fits.GetNumberOfRows())]
+        result["sweep_baseline"] = [[base.GetColumnByName(n).GetValue(i) for n in
+                                     ("Frame", "MeanError", "MaxError", "SurfaceDiagonal")]
+                                    for i in range(base.GetNumberOfRows())]
+        result["sweep_ranks"] = sorted({fits.GetColumnByName("Rank").GetValue(i)
+                                        for i in range(fits.GetNumberOfRows())} |
+                                       {base.GetColumnByName("Rank").GetValue(i)
+                                        for i in range(base.GetNumberOfRows())})
         # The transform as the fit's reference input, taken at its frame.
         given = DeformableMedialMesh(Input=source, ReferenceMedialMesh=mat, ReferenceFrame=2)
         given.UpdatePipeline(times[2])
@@ -148,11 +165,22 @@ def main():
             if (len(one["table"]["MeanError"]) != 36 or len(one["mesh"]) != 100 or len(one["mat"]) != 40
                     or len(one["given_table"]["MeanError"]) != 36):
                 failures.append("unexpected one-process outputs")
+            # The sweep's rows from reference frame 0 are the fit's Frame Errors.
+            sweep0 = [row for row in one["sweep"] if row[0] == 0]
+            if ([row[2] for row in sweep0] != one["table"]["MeanError"]
+                    or [row[3] for row in sweep0] != one["table"]["MaxError"]
+                    or len(one["sweep"]) != 72 or len(one["sweep_baseline"]) != 3):
+                failures.append("the sweep's rows are not the fit's (%d rows, %d baseline)"
+                                % (len(one["sweep"]), len(one["sweep_baseline"])))
             for label in ("2 ranks, input on rank 0", "2 ranks, input split"):
                 other = results.get(label)
                 if not other:
                     continue
-                differ = sorted(k for k in one if k != "pieces_points" and one[k] != other.get(k))
+                differ = sorted(k for k in one if k not in ("pieces_points", "sweep_ranks")
+                                and one[k] != other.get(k))
+                if other["sweep_ranks"] != [0, 1]:
+                    failures.append("%s: the sweep's jobs ran on ranks %s, not on both"
+                                    % (label, other["sweep_ranks"]))
                 print("   %s: %d points in the ranks' Surface Error pieces (%d vertices); outputs "
                       "differing from one process: %s" % (label, other["pieces_points"], vertices, differ))
                 if differ:

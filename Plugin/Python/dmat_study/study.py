@@ -13,8 +13,8 @@ from .inputs import resolve_input
 from .messages import Captured, StudyError, say, vtk_reason
 from .options import AUTO_PARALLEL_MIN, DEFAULT_REFERENCES
 from .outputs import OutputFolder
-from .pipeline import (Fitter, Keeper, ProxyOwner, Sequence, fetch_frame, fit_parameter_limits,
-                       paraview_modules, plugin_file, sequence_stats)
+from .pipeline import (ROW_COLUMNS, Fitter, Keeper, ProxyOwner, Sequence, fetch_frame,
+                       fit_parameter_limits, paraview_modules, plugin_file, sequence_stats)
 from .plots import import_matplotlib, pct, plot_best_reference, plot_reference_frames
 from .workers import WorkerPool, read_vtp
 
@@ -70,6 +70,7 @@ class Study:
         self.keeper = None
         self.pool = None
         self.fitted_by = {}  # ref -> the worker process that fitted it
+        self.rank_baseline = None  # the per-frame baseline the MPI ranks made
 
     def run(self, spec, source, source_name, medial_source):
         self.open_sequence(spec, source, source_name)
@@ -183,14 +184,30 @@ class Study:
     def new_fitter(self):
         return Fitter(self.owner, self.sm, self.sequence, self.options, self.medial)
 
+    def mpi_ranks(self):
+        """The MPI ranks the pipeline runs on (mpiexec -n K pvbatch, a K-rank
+        pvserver); 1 in a single process."""
+        try:
+            return max(1, int(self.sm.ActiveConnection.GetNumberOfDataPartitions()))
+        except Exception:  # noqa: BLE001
+            return 1
+
     def fit_references(self, spec, source):
         refs = self.refs
-        jobs = self.jobs(source is not None)
+        ranks = self.mpi_ranks() if self.medial is None else 1
+        jobs = 1 if ranks > 1 else self.jobs(source is not None)
         say("fitting %d reference frame%s (%s)%s..." % (
             len(refs), "s" if len(refs) != 1 else "", " ".join(map(str, refs)) if len(refs) <= 12
-            else "%d..%d" % (refs[0], refs[-1]), ", %d processes" % jobs if jobs > 1 else ""))
+            else "%d..%d" % (refs[0], refs[-1]), ", %d processes" % jobs if jobs > 1 else
+            ", on %d MPI ranks" % ranks if ranks > 1 else ""))
         t = time.time()
-        if jobs > 1:
+        if ranks > 1:
+            self.fit_on_ranks()
+            self.timings.append(("fit %d reference frames%s on %d MPI ranks (Reference Frame "
+                                 "Sweep)" % (len(refs), " and the per-frame baseline"
+                                             if self.rank_baseline else "", ranks),
+                                 time.time() - t))
+        elif jobs > 1:
             self.fit_in_workers(spec, jobs)
             self.timings.append(("fit %d reference frames in %d processes (each opened the input "
                                  "once, %.2f s)" % (len(refs), jobs,
@@ -211,6 +228,52 @@ class Study:
                 self.heat_refs = [r for r in self.heat_refs if r in self.results] or None
         if self.pool is not None and not self.render:
             self.pool.close()
+
+    def fit_on_ranks(self):
+        """Under MPI: one Reference Frame Sweep spreads the fits (and the
+        per-frame baseline) over the ranks; its rows are the fits' Frame
+        Errors rows, to the last digit."""
+        simple = self.owner.simple
+        stride = self.options.baseline_stride or 0
+        sweep = self.owner.own(simple.ReferenceFrameSweep(
+            Input=self.sequence.top, ReferenceFrames=self.refs, BaselineStride=stride,
+            **self.options.filter_properties()))
+        with Captured() as captured:
+            sweep.UpdatePipeline()
+            fits = self.sm.Fetch(sweep, idx=0)
+            base = self.sm.Fetch(sweep, idx=1)
+        if fits is None or fits.GetColumnByName("ReferenceFrame") is None:
+            raise StudyError(self.sequence.explain("the fits on the MPI ranks failed: %s"
+                                                   % vtk_reason(captured.text)))
+
+        def columns(table, names):
+            found = [table.GetColumnByName(n) for n in names]
+            return [[c.GetValue(i) for c in found] for i in range(table.GetNumberOfRows())]
+
+        names = ["ReferenceFrame", "Spheres", "Seconds"] + [name for _, name, _ in ROW_COLUMNS]
+        for values in columns(fits, names):
+            ref, spheres, seconds = int(values[0]), int(values[1]), values[2]
+            result = self.results.setdefault(ref, {"ref": ref, "rows": [], "spheres": spheres,
+                                                   "seconds": seconds})
+            result["rows"].append({key: kind(v) for (key, _, kind), v in
+                                   zip(ROW_COLUMNS, values[3:])})
+        failed = fits.GetFieldData().GetArray("FailedReferenceFrames")
+        messages = fits.GetFieldData().GetAbstractArray("FailureMessages")
+        for i in range(failed.GetNumberOfTuples() if failed is not None else 0):
+            ref = failed.GetValue(i)
+            if ref >= 0:
+                self.report_failure(ref, messages.GetValue(i))
+            else:
+                raise StudyError(self.sequence.explain(messages.GetValue(i)))
+        self.results = {ref: self.results[ref] for ref in self.refs if ref in self.results}
+        for ref in self.results:
+            self.report_fit(self.results[ref])
+        self.rank_baseline = None
+        if stride and base is not None and base.GetColumnByName("Frame") is not None:
+            rows = columns(base, ["Frame", "MeanError", "MaxError", "SurfaceDiagonal", "Spheres"])
+            self.rank_baseline = {"spheres": {int(r[4]) for r in rows},
+                                  "frames": {int(r[0]): (r[1] * r[3], r[2] * r[3]) for r in rows}}
+        self.owner.release(sweep)
 
     def fit_in_workers(self, spec, jobs):
         self.pool = self.processes.enter_context(
@@ -276,9 +339,17 @@ class Study:
             return
         t = time.time()
         spheres = self.results[self.refs[0]]["spheres"]
+        frames = list(range(0, self.sequence.count, stride))
+        ranked = self.rank_baseline
+        if ranked and ranked["spheres"] == {spheres} and sorted(ranked["frames"]) == frames:
+            # Made by the sweep on the MPI ranks, at the fits' sphere count.
+            self.baseline = dict(ranked["frames"])
+            self.diagonals = {ref: self.frame_diagonal(ref) for ref in self.refs}
+            self.timings.append(("per-frame baseline (%d frames, made with the fits)"
+                                 % len(frames), time.time() - t))
+            return
         mat = self.owner.own(self.owner.simple.MedialAxisTransform(
             Input=self.sequence.top, NumberOfSpheres=spheres))
-        frames = list(range(0, self.sequence.count, stride))
         say("per-frame baseline: the medial axis transform of %d frames (one in %d), %d "
             "spheres each..." % (len(frames), stride, spheres))
         for k in frames:

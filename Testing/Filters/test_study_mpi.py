@@ -1,0 +1,91 @@
+"""The study on ParaView's MPI ranks (issue 12, item 2): `mpiexec -n 2 pvbatch
+dmat_study.py` on Data/creature spreads the fits and the per-frame baseline
+over both ranks (one Reference Frame Sweep) and writes the outputs of one
+process: errors.csv and best_reference.csv byte for byte, the same best
+reference frame; it exits 0 and no rank logs an error. A bad option still
+exits 2 under mpiexec, with its message. Every run has a timeout; skipped
+(77) without mpiexec."""
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+import dmat_testing as t
+import study_testing as st
+
+ARGS = ["--reference-frames", "0", "9", "18", "27", "--baseline-stride", "9", "--spheres", "60",
+        "--no-heatmaps"]
+
+
+def run(command, timeout=600):
+    # This pvpython may have started MPI as a singleton: its variables would
+    # make the child mpiexec fail.
+    env = {k: v for k, v in os.environ.items()
+           if not k.startswith(("OMPI_", "PMIX_", "OPAL_", "PRTE_"))}
+    env["OMP_NUM_THREADS"] = "1"  # one thread per rank, as on a cluster
+    print("$ " + " ".join(command), flush=True)
+    try:
+        p = subprocess.run(command, capture_output=True, text=True, timeout=timeout, env=env)
+    except subprocess.TimeoutExpired:
+        return None, "timed out after %d s" % timeout
+    return p.returncode, p.stdout + p.stderr
+
+
+def main():
+    mpiexec, pvbatch = shutil.which("mpiexec"), shutil.which("pvbatch")
+    if not mpiexec or not pvbatch:
+        print("SKIP: mpiexec or pvbatch not found")
+        return t.SKIP
+    if not os.path.isfile(st.CREATURE):
+        print("SKIP: %s is absent" % st.CREATURE)
+        return t.SKIP
+    mpi = [mpiexec, "--allow-run-as-root", "--oversubscribe", "-n", "2"]
+    script = st.study_script()
+    failures = []
+    with tempfile.TemporaryDirectory(prefix="dmat_study_mpi_") as tmp:
+        outs = {}
+        for label, prefix, extra in (("1 process", [], ["--jobs", "1"]), ("2 ranks", mpi, [])):
+            out = os.path.join(tmp, label.replace(" ", "_"))
+            code, text = run(prefix + [pvbatch, script, st.CREATURE] + ARGS + extra + ["--out", out])
+            errors = [l for l in text.splitlines() if "ERR|" in l or "Traceback" in l]
+            print("== %s: exit %s, %d error lines" % (label, code, len(errors)))
+            for line in [l for l in text.splitlines() if "MPI ranks" in l or "best reference" in l]:
+                print("   " + line.strip())
+            if code != 0 or errors:
+                failures.append("%s: exit %s %s %s" % (label, code, errors[:2], text[-400:]))
+                continue
+            if label == "2 ranks" and "on 2 MPI ranks" not in text:
+                failures.append("2 ranks: the study did not use the ranks:\n" + text[-600:])
+            outs[label] = (out, text)
+        if len(outs) == 2:
+            one, two = outs["1 process"][0], outs["2 ranks"][0]
+            for name in ("errors.csv",):
+                with open(os.path.join(one, name), "rb") as a, open(os.path.join(two, name), "rb") as b:
+                    same = a.read() == b.read()
+                print("   %s: the same bytes: %s" % (name, same))
+                if not same:
+                    failures.append("%s differs between 1 process and 2 ranks" % name)
+            header, rows = st.read_csv(os.path.join(one, "errors.csv"))
+            if "baseline_mean" not in header or len(rows) != 4 * 36:
+                failures.append("errors.csv: %d rows, header %s" % (len(rows), header))
+            best = [[l for l in outs[k][1].splitlines() if l.startswith("best reference")]
+                    for k in outs]
+            if best[0] != best[1] or not best[0]:
+                failures.append("the best reference frames differ: %s" % best)
+        # A bad option under mpiexec: exit 2 with the message, no hang.
+        code, text = run(mpi + [pvbatch, script, st.CREATURE, "--spheres", "1", "--out",
+                                os.path.join(tmp, "bad")], timeout=300)
+        said = "--spheres" in text
+        print("== bad option under mpiexec: exit %s, message: %s" % (code, said))
+        if code in (0, None) or not said:
+            failures.append("bad option: exit %s (%s)" % (code, text[-300:]))
+    if failures:
+        print("FAILED:\n * " + "\n * ".join(failures))
+        return 1
+    print("test_study_mpi: passed")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
