@@ -14,6 +14,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <unordered_map>
 #include <stdexcept>
 #include <string>
 
@@ -21,10 +22,76 @@ namespace dmat
 {
 namespace
 {
-/// The vertices, then `extra` points uniform in area on the triangles.
-std::vector<Vec3> surfaceSamples(const TriangleSurface& s, int extra, unsigned seed)
+/// The vertices whose cells are occupied in a grid of cell size h: the one
+/// nearest each occupied cell's centre (lower index on ties), in index order.
+std::vector<int> vertexPerCell(const std::vector<Vec3>& vertices, const Vec3& origin, double h)
 {
-  std::vector<Vec3> samples = s.vertices;
+  std::unordered_map<long long, int> chosen;
+  chosen.reserve(vertices.size());
+  const auto key = [&](const Vec3& p, Vec3& centre) {
+    const Vec3 c = ((p - origin) / h).array().floor();
+    centre = origin + h * (c.array() + 0.5).matrix();
+    return (static_cast<long long>(c.x()) * 2097152LL + static_cast<long long>(c.y())) *
+      2097152LL + static_cast<long long>(c.z());
+  };
+  for (int i = 0; i < static_cast<int>(vertices.size()); ++i)
+  {
+    Vec3 centre;
+    const long long k = key(vertices[i], centre);
+    const auto found = chosen.find(k);
+    if (found == chosen.end())
+    {
+      chosen.emplace(k, i);
+    }
+    else if ((vertices[i] - centre).squaredNorm() < (vertices[found->second] - centre).squaredNorm())
+    {
+      found->second = i;
+    }
+  }
+  std::vector<int> result;
+  result.reserve(chosen.size());
+  for (const auto& entry : chosen)
+  {
+    result.push_back(entry.second);
+  }
+  std::sort(result.begin(), result.end());
+  return result;
+}
+
+/// At most `budget` of the vertices, spread evenly in space (one per cell of
+/// the finest grid that has at most `budget` occupied cells): a dense mesh's
+/// samples for the Voronoi step, independent of its resolution.
+std::vector<Vec3> evenVertexSubset(const std::vector<Vec3>& vertices, int budget)
+{
+  Vec3 low = vertices.front(), high = vertices.front();
+  for (const Vec3& p : vertices)
+  {
+    low = low.cwiseMin(p);
+    high = high.cwiseMax(p);
+  }
+  const double diagonal = (high - low).norm();
+  const Vec3 origin = low - 1e-9 * diagonal * Vec3::Ones();
+  double fine = 1e-6 * diagonal, coarse = diagonal;
+  for (int step = 0; step < 40; ++step)
+  {
+    const double h = std::sqrt(fine * coarse);
+    (static_cast<int>(vertexPerCell(vertices, origin, h).size()) > budget ? fine : coarse) = h;
+  }
+  std::vector<Vec3> subset;
+  for (int i : vertexPerCell(vertices, origin, coarse))
+  {
+    subset.push_back(vertices[i]);
+  }
+  return subset;
+}
+
+/// The vertices (at most `maxSamples` of them, spread evenly, when it is
+/// positive), then `extra` points uniform in area on the triangles.
+std::vector<Vec3> surfaceSamples(const TriangleSurface& s, int maxSamples, int extra, unsigned seed)
+{
+  std::vector<Vec3> samples = maxSamples > 0 && static_cast<int>(s.vertices.size()) > maxSamples
+    ? evenVertexSubset(s.vertices, maxSamples)
+    : s.vertices;
   if (extra <= 0)
   {
     return samples;
@@ -81,6 +148,12 @@ void MedialAxisParameters::validate() const
   if (!(extraSampleRatio >= 0.0) || extraSampleRatio > 100.0)
   {
     throw std::invalid_argument("the extra sample ratio must be in [0, 100]");
+  }
+  if (maxSamples < 0 || (maxSamples > 0 && maxSamples < 4))
+  {
+    throw std::invalid_argument(
+      "the maximum number of samples must be 0 (every vertex) or at least 4, got " +
+      std::to_string(maxSamples));
   }
   if (!(relativeStabilityOffset >= 0.0) || !std::isfinite(relativeStabilityOffset))
   {
@@ -314,7 +387,7 @@ MedialAxisResult transformOfUnitSurface(const TriangleSurface& surface,
   report(0.0);
   MedialAxisResult result;
   const auto start = Clock::now();
-  const std::vector<Vec3> samples = surfaceSamples(surface,
+  const std::vector<Vec3> samples = surfaceSamples(surface, parameters.maxSamples,
     static_cast<int>(parameters.extraSampleRatio * surface.vertices.size()), parameters.seed);
   result.sampleCount = static_cast<int>(samples.size());
   const WindingNumber winding(surface);

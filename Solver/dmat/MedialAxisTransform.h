@@ -29,6 +29,17 @@ struct MedialAxisParameters
   /// Area-weighted random samples added to the vertices, as a multiple of
   /// the vertex count (0: the vertices alone).
   double extraSampleRatio = 0.0;
+  /// At most this many vertices are the Voronoi step's samples, spread
+  /// evenly over the surface (one per cell of the finest grid with at most
+  /// this many occupied cells); 0: every vertex. The fit of the simplified
+  /// mesh and its errors still use every vertex. A fixed budget keeps the
+  /// transform's time and its result independent of the mesh's resolution:
+  /// horse-gallop frame 0001 (8431 vertices, mean 1.33e-3 of the diagonal
+  /// at 200 spheres) Loop-subdivided to 33.7k and 134.8k vertices gets mean
+  /// 1.16e-3 and 1.23e-3 with 12000 (every vertex: 1.56e-3 in 5.7 s and
+  /// 9.3e-4 in 23.6 s, with 118 and 491 forced collapses; 12000: none, 2.7 s
+  /// and 5.8 s). Meshes of at most 12000 vertices are unchanged.
+  int maxSamples = 12000;
   unsigned seed = 1;
   /// k of the collapse cost, relative to the squared bounding-box diagonal
   /// (1e-7 gave the lowest error on horse-gallop frame 0 of 1e-7 .. 1e-3).

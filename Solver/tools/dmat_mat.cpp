@@ -19,7 +19,7 @@
 namespace
 {
 const char* const kUsage =
-  "usage: dmat-mat --surface X.obj --spheres N --out Y.ma [--extra-samples R]\n"
+  "usage: dmat-mat --surface X.obj --spheres N --out Y.ma [--max-samples M] [--extra-samples R]\n"
   "                [--stability-offset K] [--no-refine] [--no-envelope-check] [--threads N]\n"
   "       dmat-mat --surface X.obj --evaluate Y.ma [--threads N]\n"
   "Computes a medial mesh (spheres, cones, slabs) of the surface with N spheres and writes\n"
@@ -27,6 +27,9 @@ const char* const kUsage =
   "bounding-box diagonal: surface-to-envelope (from the vertices) and envelope-to-surface\n"
   "(from samples on the envelope; 'outside' is where the envelope pokes out of the\n"
   "surface). --evaluate only reports the errors of an existing .ma (e.g. Q-MAT's).\n"
+  "--max-samples M: at most M of the vertices (spread evenly) are the Voronoi step's samples\n"
+  "(default 12000, 0 = every vertex): a dense mesh's medial mesh then does not depend on its\n"
+  "resolution, and takes about the time of a 12000-vertex one plus its fit to every vertex.\n"
   "--extra-samples R adds R times the vertex count of area-weighted surface samples\n"
   "(default 0: the vertices alone; the memory and time this takes are estimated first:\n"
   "a note above 2 GB or 60 s, an error above the machine's memory). --stability-offset K\n"
@@ -107,6 +110,7 @@ Options parseOptions(int argc, char** argv)
       o.spheresGiven = true;
     }
     else if (arg == "--extra-samples") o.parameters.extraSampleRatio = number(arg, value());
+    else if (arg == "--max-samples") o.parameters.maxSamples = integer(arg, value());
     else if (arg == "--no-refine") o.parameters.refine = false;
     else if (arg == "--no-envelope-check") o.envelopeCheck = false;
     else if (arg == "--evaluate") o.evaluatePath = value();

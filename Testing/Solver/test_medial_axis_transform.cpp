@@ -53,7 +53,71 @@ double slabShare(const TriangleSurface& s, const MedialMesh& m)
   }
   return static_cast<double>(slabs) / s.vertices.size();
 }
+/// Every triangle cut into four at its edges' midpoints: more vertices, the
+/// very same surface.
+TriangleSurface midpointSubdivided(const TriangleSurface& s)
+{
+  TriangleSurface out;
+  out.vertices = s.vertices;
+  std::map<std::pair<int, int>, int> midpoints;
+  const auto midpoint = [&](int a, int b) {
+    const std::pair<int, int> key(std::min(a, b), std::max(a, b));
+    const auto found = midpoints.find(key);
+    if (found != midpoints.end())
+    {
+      return found->second;
+    }
+    out.vertices.push_back(0.5 * (s.vertices[a] + s.vertices[b]));
+    const int index = static_cast<int>(out.vertices.size()) - 1;
+    midpoints.emplace(key, index);
+    return index;
+  };
+  for (const Triangle& t : s.triangles)
+  {
+    const int ab = midpoint(t[0], t[1]), bc = midpoint(t[1], t[2]), ca = midpoint(t[2], t[0]);
+    out.triangles.push_back({t[0], ab, ca});
+    out.triangles.push_back({ab, t[1], bc});
+    out.triangles.push_back({ca, bc, t[2]});
+    out.triangles.push_back({ab, bc, ca});
+  }
+  return out;
+}
 } // namespace
+
+TEST(MedialAxisTransform, ADenserMeshOfTheSameShapeGetsAMedialMeshAtLeastAsGood)
+{
+  // An ellipsoid (its medial axis a sheet of slabs) and the same surface with
+  // 16x the vertices: with the sample budget the dense one's samples are as
+  // many as the budget, spread evenly, and its medial mesh is at least as
+  // good as the coarse one's, without forced collapses.
+  TriangleSurface coarse = dmat_test::sphereSurface(Vec3(0, 0, 0), 1.0, 3);
+  for (Vec3& v : coarse.vertices)
+  {
+    v = Vec3(2.0 * v.x(), 1.0 * v.y(), 0.5 * v.z());
+  }
+  const TriangleSurface dense = midpointSubdivided(midpointSubdivided(coarse));
+  MedialAxisParameters p;
+  p.targetSpheres = 60;
+  p.maxSamples = 3 * static_cast<int>(coarse.vertices.size());
+  ASSERT_GT(dense.vertices.size(), 4u * static_cast<std::size_t>(p.maxSamples));
+  const MedialAxisResult a = medialAxisTransform(coarse, p);
+  const MedialAxisResult b = medialAxisTransform(dense, p);
+  EXPECT_EQ(a.sampleCount, static_cast<int>(coarse.vertices.size())) << "under the budget: all";
+  EXPECT_LE(b.sampleCount, p.maxSamples);
+  EXPECT_GE(b.sampleCount, 0.8 * p.maxSamples) << "the finest grid within the budget";
+  const ErrorStats ea = surfaceErrors(dense, a.mesh), eb = surfaceErrors(dense, b.mesh);
+  std::printf("[ info     ] %zu vertices: mean %.4e max %.4e, forced %d; %zu vertices (%d "
+              "samples): mean %.4e max %.4e, forced %d\n",
+    coarse.vertices.size(), ea.mean, ea.max, a.forcedCollapses, dense.vertices.size(),
+    b.sampleCount, eb.mean, eb.max, b.forcedCollapses);
+  EXPECT_LE(eb.mean, 1.05 * ea.mean);
+  EXPECT_EQ(b.forcedCollapses, 0);
+  ASSERT_EQ(b.mesh.sphereCount(), 60);
+  // Deterministic; and 0 is every vertex.
+  EXPECT_EQ(medialAxisTransform(dense, p).mesh.centers, b.mesh.centers);
+  p.maxSamples = 0;
+  EXPECT_EQ(medialAxisTransform(coarse, p).sampleCount, static_cast<int>(coarse.vertices.size()));
+}
 
 TEST(MedialAxisTransform, SphereSamplesGiveOneSphereAtTheCentre)
 {
@@ -391,6 +455,13 @@ TEST(MedialAxisTransform, ParametersOutOfRangeAreRefusedByName)
   p = MedialAxisParameters{};
   p.extraSampleRatio = -1.0;
   EXPECT_TRUE(refused(p, "extra sample ratio"));
+  for (int samples : {-1, 3})
+  {
+    p = MedialAxisParameters{};
+    p.maxSamples = samples;
+    EXPECT_TRUE(refused(p, "maximum number of samples must be 0 (every vertex) or at least 4, got " +
+      std::to_string(samples)));
+  }
   p = MedialAxisParameters{};
   p.relativeStabilityOffset = std::numeric_limits<double>::infinity();
   EXPECT_TRUE(refused(p, "stability offset"));
