@@ -705,18 +705,16 @@ vtkDeformableMedialMesh::PassOutcome vtkDeformableMedialMesh::SplitPass(
     case PassOutcome::Completed:
       break;
     case PassOutcome::Aborted:
+      // As on the first rank (AbortFit): the next update fits again on
+      // every rank, so that none waits for another in a gather.
+      break;
     case PassOutcome::Failed:
       // The first rank reports why; this one ends with empty outputs.
       in.passes = FitPasses{};
       in.cache = FitCache{};
-      in.cache.valid = outcome == PassOutcome::Failed;
+      in.cache.valid = true;
       in.cache.key = pipelineKey(this);
       in.cache.emptyPiece = true;
-      if (outcome == PassOutcome::Aborted)
-      {
-        this->SetAbortExecute(0);
-      }
-      outcome = PassOutcome::Failed;
       break;
   }
   return outcome;

@@ -106,3 +106,21 @@ def captured_update(proxy, time_value):
     finally:
         vtkLogger.SetStderrVerbosity(vtkLogger.VERBOSITY_INFO)
     return captured.text
+
+
+def run_child(command, timeout=300, env=None):
+    """Runs `command` (mpiexec, pvbatch) with a timeout; returns (exit status,
+    stdout + stderr), the status None when it timed out. The OMPI_/PMIX_
+    variables of this process (pvpython may have started MPI as a singleton)
+    are left out: they would make a child mpiexec fail."""
+    import subprocess
+
+    clean = {k: v for k, v in os.environ.items()
+             if not k.startswith(("OMPI_", "PMIX_", "OPAL_", "PRTE_"))}
+    clean.update(env or {})
+    print("$ " + " ".join(command), flush=True)
+    try:
+        p = subprocess.run(command, capture_output=True, text=True, timeout=timeout, env=clean)
+    except subprocess.TimeoutExpired:
+        return None, "timed out after %d s" % timeout
+    return p.returncode, p.stdout + p.stderr

@@ -18,7 +18,6 @@ timeout. Skipped (77) without mpiexec.
 import json
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 
@@ -114,18 +113,6 @@ def worker(out, mode):
         json.dump(result, f)
 
 
-def run(command, timeout=300):
-    # pvpython (this process) may have started MPI as a singleton: its
-    # OMPI_/PMIX_ variables would make the child mpiexec fail.
-    env = {k: v for k, v in os.environ.items()
-           if not k.startswith(("OMPI_", "PMIX_", "OPAL_", "PRTE_"))}
-    try:
-        p = subprocess.run(command, capture_output=True, text=True, timeout=timeout, env=env)
-    except subprocess.TimeoutExpired as e:
-        return None, "timed out after %d s: %s" % (timeout, (e.stdout or b"")[-300:])
-    return p.returncode, p.stdout + p.stderr
-
-
 def error_lines(text):
     return [l for l in text.splitlines() if "ERR|" in l or "Traceback" in l]
 
@@ -144,7 +131,7 @@ def main():
         for label, prefix, mode in (("1 process", [], "serial"), ("2 ranks, input on rank 0", mpi, "serial"),
                                     ("2 ranks, input split", mpi, "split")):
             out = os.path.join(tmp, mode + str(len(prefix)) + ".json")
-            code, text = run(prefix + [pvbatch, me, "--worker", out, mode])
+            code, text = t.run_child(prefix + [pvbatch, me, "--worker", out, mode])
             errors = error_lines(text)
             print("== %s: exit %s, %d error lines" % (label, code, len(errors)))
             for line in errors[:5]:
@@ -191,7 +178,7 @@ def main():
                                 % (split["pieces_points"], vertices))
         # Split without global ids: one message that says what to do, no hang.
         out = os.path.join(tmp, "without_ids.json")
-        code, text = run(mpi + [pvbatch, me, "--worker", out, "split-without-ids"])
+        code, text = t.run_child(mpi + [pvbatch, me, "--worker", out, "split-without-ids"])
         said = "has no global point ids" in text and "Generate Global Ids" in text
         table = {}
         if code == 0 and os.path.exists(out):

@@ -7,7 +7,6 @@ exits 2 under mpiexec, with its message. Every run has a timeout; skipped
 (77) without mpiexec."""
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 
@@ -16,20 +15,7 @@ import study_testing as st
 
 ARGS = ["--reference-frames", "0", "9", "18", "27", "--baseline-stride", "9", "--spheres", "60",
         "--no-heatmaps"]
-
-
-def run(command, timeout=600):
-    # This pvpython may have started MPI as a singleton: its variables would
-    # make the child mpiexec fail.
-    env = {k: v for k, v in os.environ.items()
-           if not k.startswith(("OMPI_", "PMIX_", "OPAL_", "PRTE_"))}
-    env["OMP_NUM_THREADS"] = "1"  # one thread per rank, as on a cluster
-    print("$ " + " ".join(command), flush=True)
-    try:
-        p = subprocess.run(command, capture_output=True, text=True, timeout=timeout, env=env)
-    except subprocess.TimeoutExpired:
-        return None, "timed out after %d s" % timeout
-    return p.returncode, p.stdout + p.stderr
+ONE_THREAD = {"OMP_NUM_THREADS": "1"}  # one thread per rank, as on a cluster
 
 
 def main():
@@ -47,7 +33,8 @@ def main():
         outs = {}
         for label, prefix, extra in (("1 process", [], ["--jobs", "1"]), ("2 ranks", mpi, [])):
             out = os.path.join(tmp, label.replace(" ", "_"))
-            code, text = run(prefix + [pvbatch, script, st.CREATURE] + ARGS + extra + ["--out", out])
+            code, text = t.run_child(prefix + [pvbatch, script, st.CREATURE] + ARGS + extra + ["--out", out],
+                                     timeout=600, env=ONE_THREAD)
             errors = [l for l in text.splitlines() if "ERR|" in l or "Traceback" in l]
             print("== %s: exit %s, %d error lines" % (label, code, len(errors)))
             for line in [l for l in text.splitlines() if "MPI ranks" in l or "best reference" in l]:
@@ -74,8 +61,8 @@ def main():
             if best[0] != best[1] or not best[0]:
                 failures.append("the best reference frames differ: %s" % best)
         # A bad option under mpiexec: exit 2 with the message, no hang.
-        code, text = run(mpi + [pvbatch, script, st.CREATURE, "--spheres", "1", "--out",
-                                os.path.join(tmp, "bad")], timeout=300)
+        code, text = t.run_child(mpi + [pvbatch, script, st.CREATURE, "--spheres", "1", "--out",
+                                        os.path.join(tmp, "bad")], env=ONE_THREAD)
         said = "--spheres" in text
         print("== bad option under mpiexec: exit %s, message: %s" % (code, said))
         if code in (0, None) or not said:
