@@ -1,8 +1,8 @@
 """The study on ParaView's MPI ranks (issue 12, item 2): `mpiexec -n 2 pvbatch
 dmat_study.py` on Data/creature spreads the fits and the per-frame baseline
 over both ranks (one Reference Frame Sweep) and writes the outputs of one
-process: errors.csv and best_reference.csv byte for byte, the same best
-reference frame; it exits 0 and no rank logs an error. A bad option still
+process: errors.csv byte for byte, the same best reference frame; it
+exits 0 and no rank logs an error; the heatmaps are skipped with a note. A bad option still
 exits 2 under mpiexec, with its message. Every run has a timeout; skipped
 (77) without mpiexec."""
 import os
@@ -13,8 +13,7 @@ import tempfile
 import dmat_testing as t
 import study_testing as st
 
-ARGS = ["--reference-frames", "0", "9", "18", "27", "--baseline-stride", "9", "--spheres", "60",
-        "--no-heatmaps"]
+ARGS = ["--reference-frames", "0", "9", "18", "27", "--baseline-stride", "9", "--spheres", "60"]
 ONE_THREAD = {"OMP_NUM_THREADS": "1"}  # one thread per rank, as on a cluster
 
 
@@ -31,7 +30,10 @@ def main():
     failures = []
     with tempfile.TemporaryDirectory(prefix="dmat_study_mpi_") as tmp:
         outs = {}
-        for label, prefix, extra in (("1 process", [], ["--jobs", "1"]), ("2 ranks", mpi, [])):
+        # Under MPI the heatmaps are skipped with a note (the other ranks could
+        # not render them); the 1-process run leaves them out itself.
+        for label, prefix, extra in (("1 process", [], ["--jobs", "1", "--no-heatmaps"]),
+                                     ("2 ranks", mpi, [])):
             out = os.path.join(tmp, label.replace(" ", "_"))
             code, text = t.run_child(prefix + [pvbatch, script, st.CREATURE] + ARGS + extra + ["--out", out],
                                      timeout=600, env=ONE_THREAD)
@@ -44,6 +46,8 @@ def main():
                 continue
             if label == "2 ranks" and "on 2 MPI ranks" not in text:
                 failures.append("2 ranks: the study did not use the ranks:\n" + text[-600:])
+            if label == "2 ranks" and "heatmaps are not rendered under MPI" not in text:
+                failures.append("2 ranks: no note that the heatmaps are skipped")
             outs[label] = (out, text)
         if len(outs) == 2:
             one, two = outs["1 process"][0], outs["2 ranks"][0]
