@@ -14,7 +14,7 @@ vtk_module_add_module(DMAT::Filters
   FORCE_STATIC # built into the plugin library: one .so to load
   CLASSES ${classes}
   SOURCES dmatVTKConversion.cxx dmatFrameSeries.cxx dmatFrameSurfaces.cxx dmatSurfaceExtraction.cxx
-    dmatPieceGathering.cxx
+    dmatPieceGathering.cxx dmatFitSettings.cxx
   PRIVATE_HEADERS dmatVTKConversion.h dmatFrameSeries.h dmatFrameSurfaces.h
-    dmatSurfaceExtraction.h dmatPieceGathering.h)
+    dmatSurfaceExtraction.h dmatPieceGathering.h dmatFitSettings.h)
 vtk_module_link(DMAT::Filters PRIVATE dmat_solver)

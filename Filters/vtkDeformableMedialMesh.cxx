@@ -1,5 +1,6 @@
 #include "vtkDeformableMedialMesh.h"
 
+#include "dmatFitSettings.h"
 #include "dmatFrameSurfaces.h"
 #include "dmatPieceGathering.h"
 #include "dmatSurfaceExtraction.h"
@@ -833,20 +834,8 @@ vtkDeformableMedialMesh::PassOutcome vtkDeformableMedialMesh::StoppedPass(
 
 dmat::FitParameters vtkDeformableMedialMesh::SolverParameters() const
 {
-  if (this->CorrespondenceRule != 0 && this->CorrespondenceRule != 1)
-  {
-    throw std::invalid_argument(
-      "CorrespondenceRule must be 0 (squared distance) or 1 (signed distance)");
-  }
-  dmat::FitParameters parameters;
-  parameters.arapWeight = this->ARAPWeight;
-  parameters.maxIterations = this->MaxIterations;
-  parameters.tolerance = this->ConvergenceTolerance;
-  parameters.optimizeRadii = this->OptimizeRadii;
-  parameters.correspondenceRule = this->CorrespondenceRule == 0
-    ? dmat::CorrespondenceRule::SquaredDistance
-    : dmat::CorrespondenceRule::SignedDistance;
-  return parameters;
+  return dmat_vtk::fitParameters({this->ARAPWeight, this->MaxIterations,
+    this->ConvergenceTolerance, this->OptimizeRadii, this->CorrespondenceRule});
 }
 
 void vtkDeformableMedialMesh::WarnOfUnreferencedPoints(int unreferenced, std::size_t points)

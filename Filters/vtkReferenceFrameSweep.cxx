@@ -1,5 +1,6 @@
 #include "vtkReferenceFrameSweep.h"
 
+#include "dmatFitSettings.h"
 #include "dmatPieceGathering.h"
 #include "dmatSurfaceExtraction.h"
 #include "dmatVTKConversion.h"
@@ -355,14 +356,9 @@ void vtkReferenceFrameSweep::Sweep(vtkInformationVector* outputVector)
   {
     jobs.push_back({true, static_cast<int>(k)});
   }
-  dmat::FitParameters parameters;
-  parameters.arapWeight = this->ARAPWeight;
-  parameters.maxIterations = this->MaxIterations;
-  parameters.tolerance = this->ConvergenceTolerance;
-  parameters.optimizeRadii = this->OptimizeRadii;
-  parameters.correspondenceRule = this->CorrespondenceRule == 0
-    ? dmat::CorrespondenceRule::SquaredDistance
-    : dmat::CorrespondenceRule::SignedDistance;
+  // Checked with the other properties in RequestInformation.
+  const dmat::FitParameters parameters = dmat_vtk::fitParameters({this->ARAPWeight,
+    this->MaxIterations, this->ConvergenceTolerance, this->OptimizeRadii, this->CorrespondenceRule});
   dmat::MedialAxisParameters mat;
   mat.targetSpheres = this->NumberOfSpheres;
   // This rank's jobs: every K-th of the list, from its own index.

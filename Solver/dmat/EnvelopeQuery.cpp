@@ -12,11 +12,20 @@ namespace
 constexpr int kLeafSize = 4;
 
 /// Euclidean distance from v to the box [lo, hi] (0 inside).
-double boxDistance(const Vec3& v, const Vec3& lo, const Vec3& hi)
+inline double boxDistance(const Vec3& v, const Vec3& lo, const Vec3& hi)
 {
   const Vec3 below = (lo - v).cwiseMax(0.0);
   const Vec3 above = (v - hi).cwiseMax(0.0);
   return (below + above).norm();
+}
+
+/// Euclidean distance from v to the segment [a, b].
+double segmentDistance(const Vec3& v, const Vec3& a, const Vec3& b)
+{
+  const Vec3 ab = b - a;
+  const double length2 = ab.squaredNorm();
+  const double t = length2 > 0.0 ? std::clamp((v - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
+  return (v - (a + t * ab)).norm();
 }
 
 /// Does (value, index) beat the current best? Smaller value, then smaller index.
@@ -25,8 +34,17 @@ bool improves(double value, int index, double bestValue, int bestIndex)
   return value < bestValue || (value == bestValue && index < bestIndex);
 }
 
-double signedValue(double signedDistance) { return signedDistance; }
-double absoluteValue(double signedDistance) { return std::abs(signedDistance); }
+// Function objects (not pointers), so that the search inlines them.
+struct SignedValue
+{
+  double operator()(double signedDistance) const { return signedDistance; }
+};
+struct AbsoluteValue
+{
+  double operator()(double signedDistance) const { return std::abs(signedDistance); }
+};
+constexpr SignedValue signedValue;
+constexpr AbsoluteValue absoluteValue;
 
 template <class Value>
 PrimitiveHit bruteForce(const Vec3& v, const std::vector<Vec3>& centers,
@@ -59,7 +77,11 @@ EnvelopeQuery::EnvelopeQuery(const std::vector<Vec3>& centers, const std::vector
   primLo_.resize(count);
   primHi_.resize(count);
   primMaxRadius_.resize(count);
+  primEnvelopeLo_.resize(count);
+  primEnvelopeHi_.resize(count);
+  primAxis_.resize(count);
   std::vector<Vec3> boxCentres(count);
+  double extent = 0.0;
   for (int j = 0; j < count; ++j)
   {
     // Every interpolated sphere (c(t), r(t)) of the primitive has its centre
@@ -67,20 +89,47 @@ EnvelopeQuery::EnvelopeQuery(const std::vector<Vec3>& centers, const std::vector
     const Primitive& p = primitives_[j];
     Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
     Vec3 hi = -lo;
+    Vec3 envelopeLo = lo, envelopeHi = hi;
     double maxRadius = 0.0;
     for (int k = 0; k < p.size; ++k)
     {
       const Vec3& c = centers.at(p.spheres[k]);
+      const double r = radii.at(p.spheres[k]);
       lo = lo.cwiseMin(c);
       hi = hi.cwiseMax(c);
-      maxRadius = std::max(maxRadius, radii.at(p.spheres[k]));
+      envelopeLo = envelopeLo.cwiseMin(c - Vec3::Constant(r));
+      envelopeHi = envelopeHi.cwiseMax(c + Vec3::Constant(r));
+      maxRadius = std::max(maxRadius, r);
     }
     primLo_[j] = lo;
     primHi_[j] = hi;
+    primEnvelopeLo_[j] = envelopeLo;
+    primEnvelopeHi_[j] = envelopeHi;
+    extent = std::max({extent, envelopeLo.cwiseAbs().maxCoeff(), envelopeHi.cwiseAbs().maxCoeff()});
+    // A cone's centres lie on a segment, a slab's in a plane: the distance
+    // to it bounds the distance to the centres' hull from below more
+    // tightly than their box does.
+    if (p.size == 2)
+    {
+      primAxis_[j] = {centers[p.spheres[0]], centers[p.spheres[1]]};
+    }
+    else if (p.size == 3)
+    {
+      const Vec3& c0 = centers[p.spheres[0]];
+      const Vec3 normal = (centers[p.spheres[1]] - c0).cross(centers[p.spheres[2]] - c0);
+      const double length = normal.norm();
+      if (length > 0.0 && std::isfinite(length))
+      {
+        primAxis_[j] = {c0, normal / length};
+      }
+    }
     shapes_.push_back(primitiveShape(p, centers, radii)); // indices checked just above
     primMaxRadius_[j] = maxRadius;
     boxCentres[j] = 0.5 * (lo + hi);
   }
+  // Rounding of the bounds' own arithmetic (far below any distance that
+  // matters) is taken off them, so that they stay below the exact values.
+  boundSlack_ = 1e-12 * std::max(extent, std::numeric_limits<double>::min());
   order_.resize(count);
   std::iota(order_.begin(), order_.end(), 0);
   nodes_.reserve(2 * count / kLeafSize + 2);
@@ -97,6 +146,8 @@ int EnvelopeQuery::build(int begin, int end, const std::vector<Vec3>& boxCentres
   Node node;
   node.lo = Vec3::Constant(std::numeric_limits<double>::infinity());
   node.hi = -node.lo;
+  node.envelopeLo = node.lo;
+  node.envelopeHi = node.hi;
   Vec3 centreLo = node.lo;
   Vec3 centreHi = node.hi;
   for (int i = begin; i < end; ++i)
@@ -105,6 +156,8 @@ int EnvelopeQuery::build(int begin, int end, const std::vector<Vec3>& boxCentres
     node.lo = node.lo.cwiseMin(primLo_[j]);
     node.hi = node.hi.cwiseMax(primHi_[j]);
     node.maxRadius = std::max(node.maxRadius, primMaxRadius_[j]);
+    node.envelopeLo = node.envelopeLo.cwiseMin(primEnvelopeLo_[j]);
+    node.envelopeHi = node.envelopeHi.cwiseMax(primEnvelopeHi_[j]);
     centreLo = centreLo.cwiseMin(boxCentres[j]);
     centreHi = centreHi.cwiseMax(boxCentres[j]);
   }
@@ -148,13 +201,38 @@ PrimitiveHit EnvelopeQuery::search(const Vec3& v, int hint, Value value, bool si
     best.primitive = hint;
     bestValue = value(primitiveSignedDistance(v, shapes_[hint]));
   }
-  // Lower bound of the value over the primitives of a box of centres whose
-  // radii are at most maxRadius: sd = min_t |v - c(t)| - r(t) >= (distance
-  // to the box) - maxRadius, and |sd| >= max(0, that). (It is tighter than
-  // the distance to the box grown by the radii, whose corners reach beyond
-  // every sphere.)
-  const auto lowerBound = [&](const Vec3& lo, const Vec3& hi, double maxRadius) {
-    const double d = boxDistance(v, lo, hi) - maxRadius;
+  // Lower bounds of the value over primitives whose centres lie in a box
+  // and whose radii are at most maxRadius: sd = min_t |v - c(t)| - r(t) >=
+  // (distance to the box) - maxRadius, and |sd| >= max(0, that). When v is
+  // outside the box of the primitives' spheres (centre +- radius), it is
+  // outside every primitive, and sd >= its distance to that box, which is
+  // tighter for small spheres next to a large one.
+  const auto nodeBound = [&](const Node& node) {
+    const double outside = boxDistance(v, node.envelopeLo, node.envelopeHi) - boundSlack_;
+    if (outside > 0.0)
+    {
+      return outside;
+    }
+    const double d = boxDistance(v, node.lo, node.hi) - node.maxRadius;
+    return signedBound ? d : std::max(d, 0.0);
+  };
+  // A primitive's centres are on its segment (cone) or in its plane (slab).
+  const auto primitiveBound = [&](int j) {
+    const int size = primitives_[j].size;
+    double d;
+    if (size == 2)
+    {
+      d = segmentDistance(v, primAxis_[j].first, primAxis_[j].second) - boundSlack_;
+    }
+    else
+    {
+      d = boxDistance(v, primLo_[j], primHi_[j]);
+      if (size == 3 && primAxis_[j].second != Vec3::Zero())
+      {
+        d = std::max(d, std::abs((v - primAxis_[j].first).dot(primAxis_[j].second)) - boundSlack_);
+      }
+    }
+    d -= primMaxRadius_[j];
     return signedBound ? d : std::max(d, 0.0);
   };
   struct Entry
@@ -164,7 +242,7 @@ PrimitiveHit EnvelopeQuery::search(const Vec3& v, int hint, Value value, bool si
   };
   Entry stack[128];
   int top = 0;
-  stack[top++] = Entry{0, lowerBound(nodes_[0].lo, nodes_[0].hi, nodes_[0].maxRadius)};
+  stack[top++] = Entry{0, nodeBound(nodes_[0])};
   while (top > 0)
   {
     const Entry entry = stack[--top];
@@ -179,8 +257,7 @@ PrimitiveHit EnvelopeQuery::search(const Vec3& v, int hint, Value value, bool si
       for (int i = node.first; i < node.first + node.count; ++i)
       {
         const int j = order_[i];
-        if (j == best.primitive ||
-          lowerBound(primLo_[j], primHi_[j], primMaxRadius_[j]) > bestValue)
+        if (j == best.primitive || primitiveBound(j) > bestValue)
         {
           continue;
         }
@@ -195,8 +272,8 @@ PrimitiveHit EnvelopeQuery::search(const Vec3& v, int hint, Value value, bool si
     }
     const Node& left = nodes_[node.first];
     const Node& right = nodes_[node.right];
-    Entry a{node.first, lowerBound(left.lo, left.hi, left.maxRadius)};
-    Entry b{node.right, lowerBound(right.lo, right.hi, right.maxRadius)};
+    Entry a{node.first, nodeBound(left)};
+    Entry b{node.right, nodeBound(right)};
     if (a.bound < b.bound)
     {
       std::swap(a, b);

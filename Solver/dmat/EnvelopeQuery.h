@@ -5,6 +5,7 @@
 #include "dmat/Footprint.h"
 #include "dmat/MedialMesh.h"
 
+#include <utility>
 #include <vector>
 
 namespace dmat
@@ -40,6 +41,7 @@ private:
   {
     Vec3 lo, hi; ///< the box of the centres of the primitives below
     double maxRadius = 0.0;
+    Vec3 envelopeLo, envelopeHi; ///< the box of their spheres (centre +- radius)
     int first = 0; ///< leaf: first index into order_; inner: left child
     int count = 0; ///< leaf: number of primitives; inner: 0
     int right = -1;
@@ -53,6 +55,11 @@ private:
   std::vector<PrimitiveShape> shapes_; ///< per primitive
   std::vector<Vec3> primLo_, primHi_;
   std::vector<double> primMaxRadius_;
+  std::vector<Vec3> primEnvelopeLo_, primEnvelopeHi_;
+  /// A cone's two centres; a slab's first centre and unit normal (zero when
+  /// its centres are collinear).
+  std::vector<std::pair<Vec3, Vec3>> primAxis_;
+  double boundSlack_ = 0.0;
   std::vector<int> order_;
   std::vector<Node> nodes_;
 };

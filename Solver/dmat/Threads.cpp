@@ -21,6 +21,15 @@ int availableCores()
 #endif
 }
 
+int currentThreadCount()
+{
+#ifdef _OPENMP
+  return std::max(1, omp_get_max_threads());
+#else
+  return 1;
+#endif
+}
+
 int resolveThreadCount(int requested)
 {
   if (requested < 0)

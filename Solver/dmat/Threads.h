@@ -24,6 +24,11 @@ int resolveThreadCount(int requested);
 /// cores), before clamping; 1 without OpenMP.
 int defaultThreadCount();
 
+/// The threads this thread's next parallel loop would use (OpenMP's
+/// omp_get_max_threads), 1 without OpenMP: what a step that runs serial work
+/// side by side may take.
+int currentThreadCount();
+
 struct ThreadChoice
 {
   int threads = 1;   ///< what the parallel loops use from now on

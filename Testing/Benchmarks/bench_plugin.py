@@ -22,11 +22,12 @@ import sys
 import tempfile
 import time
 
-import numpy as np
 from paraview.simple import *  # noqa: F401,F403
 from paraview import servermanager as sm
 
 here = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, here)
+from dense_meshes import subdivided  # noqa: E402
 root = os.path.abspath(os.path.join(here, "..", ".."))
 parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
 parser.add_argument("frames_dir", nargs="?",
@@ -48,32 +49,6 @@ if not hasattr(sys.modules[__name__], "DeformableMedialMesh"):
     if not os.path.isfile(plugin):
         sys.exit("bench_plugin: the plugin is not loaded and %s is missing: build first" % plugin)
     LoadPlugin(plugin, ns=globals())
-
-
-def subdivided(frames, levels, folder):
-    """Each frame Loop-subdivided `levels` times (the same connectivity in
-    every frame: the subdivision depends on the triangles only), as OBJ."""
-    from vtkmodules.util.numpy_support import vtk_to_numpy
-    from vtkmodules.vtkFiltersModeling import vtkLoopSubdivisionFilter
-    from vtkmodules.vtkIOGeometry import vtkOBJReader
-
-    out = []
-    for k, path in enumerate(frames):
-        r = vtkOBJReader()
-        r.SetFileName(path)
-        loop = vtkLoopSubdivisionFilter()
-        loop.SetInputConnection(r.GetOutputPort())
-        loop.SetNumberOfSubdivisions(levels)
-        loop.Update()
-        data = loop.GetOutput()
-        points = vtk_to_numpy(data.GetPoints().GetData()).astype(np.float64)
-        faces = vtk_to_numpy(data.GetPolys().GetConnectivityArray()).reshape(-1, 3) + 1
-        name = os.path.join(folder, "dense_%04d.obj" % k)
-        with open(name, "w") as f:
-            np.savetxt(f, points, fmt="v %.9g %.9g %.9g")
-            np.savetxt(f, faces, fmt="f %d %d %d")
-        out.append(name)
-    return out
 
 
 names = [n for n in os.listdir(frames_dir) if n.endswith(".obj")]

@@ -65,6 +65,70 @@ TEST(EnvelopeQuery, RandomMeshesEqualBruteForce)
   }
 }
 
+// The pruning bounds (a cone's segment, a slab's plane, the box of the
+// spheres) must stay below the exact values on degenerate primitives too:
+// collinear and coincident slab centres, a zero-length cone, a sphere inside
+// its neighbour, tiny spheres beside a large one; and for points on and just
+// off the envelope, where the best value is near 0 and every bound counts.
+TEST(EnvelopeQuery, DegeneratePrimitivesAndPointsOnTheEnvelopeEqualBruteForce)
+{
+  MedialMesh mesh;
+  const auto sphere = [&](const Vec3& c, double r) {
+    mesh.centers.push_back(c);
+    mesh.radii.push_back(r);
+    return mesh.sphereCount() - 1;
+  };
+  const int big = sphere(Vec3(0, 0, 0), 1.0);
+  const int tinyA = sphere(Vec3(1.2, 0, 0), 0.01);
+  const int tinyB = sphere(Vec3(1.2, 0.3, 0), 0.02);
+  const int line0 = sphere(Vec3(-2, -1, 0), 0.2); // three collinear centres
+  const int line1 = sphere(Vec3(-1.5, -1, 0), 0.3);
+  const int line2 = sphere(Vec3(-1, -1, 0), 0.25);
+  const int same0 = sphere(Vec3(0, 2, 1), 0.3); // two coincident centres
+  const int same1 = sphere(Vec3(0, 2, 1), 0.4);
+  const int other = sphere(Vec3(0.5, 2.5, 1), 0.2);
+  const int inner = sphere(Vec3(0.1, 0.1, 0.1), 0.3); // inside the big sphere
+  const int flat0 = sphere(Vec3(2, 2, 0), 0.5); // a slab in the plane z = 0
+  const int flat1 = sphere(Vec3(3, 2, 0), 0.5);
+  const int flat2 = sphere(Vec3(2.5, 3, 0), 0.5);
+  sphere(Vec3(-3, 3, 3), 0.1); // a lone sphere
+  mesh.triangles = {{big, tinyA, tinyB}, {line0, line1, line2}, {same0, same1, other},
+    {flat0, flat1, flat2}};
+  mesh.edges = {{big, inner}, {tinyA, line2}, {same0, same1}, {flat0, big}};
+  validateMedialMesh(mesh);
+  const std::vector<Primitive> primitives = medialPrimitives(mesh);
+  const EnvelopeQuery query(mesh.centers, mesh.radii, primitives);
+  std::mt19937 rng(11);
+  std::vector<Vec3> points = randomPoints(rng, 3000, 4.0);
+  // Points on the envelope (each random point's nearest footprint) and a
+  // hair inside and outside it, and points in the slab's plane.
+  std::normal_distribution<double> hair(0.0, 1e-9);
+  const std::size_t random = points.size();
+  for (std::size_t i = 0; i < random; ++i)
+  {
+    const Footprint f =
+      bruteForceMinSignedDistance(points[i], mesh.centers, mesh.radii, primitives).footprint;
+    const Vec3 onEnvelope = f.center + f.radius * f.normal;
+    points.push_back(onEnvelope);
+    points.push_back(onEnvelope + hair(rng) * f.normal);
+    points.push_back(Vec3(points[i].x(), points[i].y(), 0.0));
+  }
+  for (const Vec3& v : points)
+  {
+    for (const int hint : {-1, 0, static_cast<int>(primitives.size()) - 1})
+    {
+      const PrimitiveHit s = bruteForceMinSignedDistance(v, mesh.centers, mesh.radii, primitives);
+      const PrimitiveHit q = bruteForceMinSquaredDistance(v, mesh.centers, mesh.radii, primitives);
+      const PrimitiveHit fs = query.minSignedDistance(v, hint);
+      const PrimitiveHit fq = query.minSquaredDistance(v, hint);
+      ASSERT_EQ(fs.primitive, s.primitive) << v.transpose();
+      ASSERT_EQ(fs.footprint.signedDistance, s.footprint.signedDistance) << v.transpose();
+      ASSERT_EQ(fq.primitive, q.primitive) << v.transpose();
+      ASSERT_EQ(fq.footprint.signedDistance, q.footprint.signedDistance) << v.transpose();
+    }
+  }
+}
+
 TEST(EnvelopeQuery, TiesGoToTheSmallerPrimitiveIndex)
 {
   // Two identical cones: every point ties; both searches must pick primitive 0.
