@@ -4,7 +4,7 @@
 # qttools5-dev, qtxmlpatterns5-dev-tools).
 set(dmat_plugin_xmls)
 foreach(xml IN ITEMS DeformableMedialMesh MedialAxisTransform MedialMeshEnvelope MedialMeshReader
-    MedialMeshWriter TriangleOBJSeriesReader ReferenceFrameSweep)
+    MedialMeshWriter TriangleOBJSeriesReader ReferenceFrameSweep PolyDataFromText)
   list(APPEND dmat_plugin_xmls "${CMAKE_CURRENT_SOURCE_DIR}/${xml}.xml")
 endforeach()
 option(DMAT_BUILD_GUI "Build the plugin's GUI side and its help pages (needs Qt's development files)" ON)

@@ -46,19 +46,26 @@ for tool in ("dmat-mat", "dmat-fit"):
         sys.exit("bench_scale: %s is missing: build first" % os.path.join(args.bin, tool))
 
 
+# Runs a command and reports its peak memory. Through this small
+# interpreter (the system's python3), because a child forked from pvpython
+# itself counts pvpython's resident pages (about 340 MB) until its exec.
+PEAK = ("import os, subprocess, sys\n"
+        "p = subprocess.Popen(sys.argv[1:])\n"
+        "_, status, usage = os.wait4(p.pid, 0)\n"
+        "print('peak_kib %d' % usage.ru_maxrss, flush=True)\n"
+        "sys.exit(os.waitstatus_to_exitcode(status))\n")
+
+
 def run(command):
-    """(wall seconds, peak resident MiB, stdout) of one run of `command`."""
+    """(wall seconds, peak resident MiB, output) of one run of `command`."""
     start = time.perf_counter()
-    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                               text=True)
-    output = process.stdout.read()
-    _, status, usage = os.wait4(process.pid, 0)
+    done = subprocess.run([shutil.which("python3") or "/usr/bin/python3", "-c", PEAK] + command,
+                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     wall = time.perf_counter() - start
-    process.returncode = os.waitstatus_to_exitcode(status)
-    if process.returncode != 0:
-        sys.exit("bench_scale: %s failed (%d):\n%s" % (" ".join(command), process.returncode,
-                                                        output))
-    return wall, usage.ru_maxrss / 1024.0, output
+    if done.returncode != 0:
+        sys.exit("bench_scale: %s failed (%d):\n%s" % (" ".join(command), done.returncode,
+                                                        done.stdout))
+    return wall, field(r"peak_kib (\d+)", done.stdout, int) / 1024.0, done.stdout
 
 
 def field(pattern, text, kind=float):

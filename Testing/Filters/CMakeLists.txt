@@ -51,7 +51,7 @@ dmat_add_pvpython_test(Filters.OBJSeriesReader test_obj_series_reader.py)
 dmat_add_pvpython_test(Filters.FilterInputs test_filter_inputs.py)
 dmat_add_pvpython_test(Filters.AutoReference test_auto_reference.py)
 dmat_add_pvpython_test(Filters.MPI test_mpi.py)
-dmat_add_pvpython_test(Filters.StudyMPI test_study_mpi.py)
+dmat_add_pvpython_test(Filters.StudyMPI test_study_mpi.py DISPLAY)
 dmat_add_pvpython_test(Filters.Threads test_threads.py)
 dmat_add_pvpython_test(Filters.Refinement test_refinement_filter.py)
 

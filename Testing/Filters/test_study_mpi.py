@@ -1,10 +1,12 @@
 """The study on ParaView's MPI ranks (issue 12, item 2): `mpiexec -n 2 pvbatch
 dmat_study.py` on Data/creature spreads the fits and the per-frame baseline
 over both ranks (one Reference Frame Sweep) and writes the outputs of one
-process: errors.csv byte for byte, the same best reference frame; it
-exits 0 and no rank logs an error; the heatmaps are skipped with a note. A bad option still
-exits 2 under mpiexec, with its message. Every run has a timeout; skipped
-(77) without mpiexec."""
+process: errors.csv and heatmaps.csv byte for byte, the same best reference
+frame, the same heatmaps (the first rank renders them with the other rank's
+empty pieces composited in: the pixels of one process, up to compositing's
+rounding); it exits 0 and no rank logs an error. A bad option still exits 2
+under mpiexec, with its message. Every run has a timeout; skipped (77)
+without mpiexec. Registered with a display (Xvfb)."""
 import os
 import shutil
 import sys
@@ -13,8 +15,34 @@ import tempfile
 import dmat_testing as t
 import study_testing as st
 
-ARGS = ["--reference-frames", "0", "9", "18", "27", "--baseline-stride", "9", "--spheres", "60"]
+ARGS = ["--reference-frames", "0", "9", "18", "27", "--baseline-stride", "9", "--spheres", "60",
+        "--heatmap-references", "0", "18", "--heatmap-frames", "5", "20"]
+HEATMAPS = ["heatmap_ref%02d_frame%02d.png" % (r, f) for r in (0, 18) for f in (5, 20)]
 ONE_THREAD = {"OMP_NUM_THREADS": "1"}  # one thread per rank, as on a cluster
+
+
+def compare_heatmaps(one, two):
+    """The same picture: the same size, and the pixels of one process up to
+    compositing's rounding (mean difference under 1 of 255, 99.5 % of the
+    pixels within 8); not blank. Returns the failures."""
+    import numpy
+
+    if not (os.path.isfile(one) and os.path.isfile(two)):
+        return []  # reported as missing
+    w1, h1, p1 = st.read_png(one)
+    w2, h2, p2 = st.read_png(two)
+    if (w1, h1) != (w2, h2):
+        return ["%s: %dx%d in 1 process, %dx%d on 2 ranks" % (os.path.basename(one), w1, h1,
+                                                              w2, h2)]
+    st.check_not_blank(two, p2)
+    difference = numpy.abs(p1.astype(int) - p2.astype(int)).max(axis=2)
+    mean, near = difference.mean(), (difference <= 8).mean()
+    print("   %s: mean pixel difference %.3f, %.2f %% within 8" % (os.path.basename(one), mean,
+                                                                   100 * near))
+    if mean >= 1.0 or near < 0.995:
+        return ["%s differs: mean %.3f, %.2f %% within 8" % (os.path.basename(one), mean,
+                                                             100 * near)]
+    return []
 
 
 def main():
@@ -30,10 +58,7 @@ def main():
     failures = []
     with tempfile.TemporaryDirectory(prefix="dmat_study_mpi_") as tmp:
         outs = {}
-        # Under MPI the heatmaps are skipped with a note (the other ranks could
-        # not render them); the 1-process run leaves them out itself.
-        for label, prefix, extra in (("1 process", [], ["--jobs", "1", "--no-heatmaps"]),
-                                     ("2 ranks", mpi, [])):
+        for label, prefix, extra in (("1 process", [], ["--jobs", "1"]), ("2 ranks", mpi, [])):
             out = os.path.join(tmp, label.replace(" ", "_"))
             code, text = t.run_child(prefix + [pvbatch, script, st.CREATURE] + ARGS + extra + ["--out", out],
                                      timeout=600, env=ONE_THREAD)
@@ -46,17 +71,20 @@ def main():
                 continue
             if label == "2 ranks" and "on 2 MPI ranks" not in text:
                 failures.append("2 ranks: the study did not use the ranks:\n" + text[-600:])
-            if label == "2 ranks" and "heatmaps are not rendered under MPI" not in text:
-                failures.append("2 ranks: no note that the heatmaps are skipped")
+            missing = [n for n in HEATMAPS if not os.path.isfile(os.path.join(out, n))]
+            if missing or "heatmaps are skipped" in text:
+                failures.append("%s: heatmaps missing: %s\n%s" % (label, missing, text[-600:]))
             outs[label] = (out, text)
         if len(outs) == 2:
             one, two = outs["1 process"][0], outs["2 ranks"][0]
-            for name in ("errors.csv",):
+            for name in ("errors.csv", "heatmaps.csv"):
                 with open(os.path.join(one, name), "rb") as a, open(os.path.join(two, name), "rb") as b:
                     same = a.read() == b.read()
                 print("   %s: the same bytes: %s" % (name, same))
                 if not same:
                     failures.append("%s differs between 1 process and 2 ranks" % name)
+            for name in HEATMAPS:
+                failures += compare_heatmaps(os.path.join(one, name), os.path.join(two, name))
             header, rows = st.read_csv(os.path.join(one, "errors.csv"))
             if "baseline_mean" not in header or len(rows) != 4 * 36:
                 failures.append("errors.csv: %d rows, header %s" % (len(rows), header))

@@ -17,6 +17,19 @@ HEATMAP_HEIGHTS = (360, 900)
 ENVELOPE_RESOLUTION = 24
 
 
+def polydata_text(data):
+    """`data` as the text of a VTK XML PolyData file (binary arrays, base64)."""
+    from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
+
+    writer = vtkXMLPolyDataWriter()
+    writer.WriteToOutputStringOn()
+    writer.SetDataModeToBinary()
+    writer.SetInputData(data)
+    if not writer.Write():
+        raise RuntimeError("the heatmap's data could not be written as text")
+    return writer.GetOutputString()
+
+
 def heatmap_name(ref, frame):
     return "heatmap_ref%02d_frame%02d.png" % (ref, frame)
 
@@ -171,21 +184,34 @@ class HeatmapRenderer:
 
     def build(self, surface_data, mesh_data):
         """The pipeline, made once: two static sources (the fetched surface and
-        medial mesh of the frame being drawn) -> percent calculator / envelope,
+        medial mesh of the frame being drawn, as text) -> percent calculator /
+        envelope,
         shown in the two views with their labels and the colour bar."""
         simple, own = self.simple, self.owner.own
         views = (self.left, self.right)
 
-        def producer(data):
-            proxy = own(simple.PVTrivialProducer(), views)
-            proxy.GetClientSideObject().SetOutput(data)
+        def producer(data, name):
+            # The fetched data is on the client; the plugin's DMATPolyDataFromText
+            # sends it to every rank as text (the first rank's piece; empty
+            # pieces on the others, which the filters below accept quietly).
+            # A PVTrivialProducer's data would sit on the client's side only:
+            # under MPI the other ranks' producers, without data, log an error
+            # on every render.
+            from paraview import servermanager as sm
+            proxy = sm._getPyProxy(sm.CreateProxy("internal_sources", "DMATPolyDataFromText"))
+            controller = sm.ParaViewPipelineController()
+            controller.PreInitializeProxy(proxy)
+            proxy.InputString = polydata_text(data)
+            controller.PostInitializeProxy(proxy)
+            controller.RegisterPipelineProxy(proxy, name)
+            own(proxy, views)
             proxy.UpdatePipeline()
             return proxy
 
         # (with data from the start: the GUI checks the Calculator's properties
         # against its input's arrays)
-        self.surface_source = producer(surface_data)
-        self.mesh_source = producer(mesh_data)
+        self.surface_source = producer(surface_data, "DMAT heatmap surface")
+        self.mesh_source = producer(mesh_data, "DMAT heatmap medial mesh")
         self.calc = own(simple.Calculator(Input=self.surface_source, ResultArrayName=self.ARRAY,
                                           Function="RelativeReconstructionError*100"), views)
         self.envelope = own(simple.MedialMeshEnvelope(Input=self.mesh_source,
@@ -233,8 +259,8 @@ class HeatmapRenderer:
         if first:
             self.build(surface_data, mesh_data)
         for source, data in ((self.surface_source, surface_data), (self.mesh_source, mesh_data)):
-            source.GetClientSideObject().SetOutput(data)
-            source.SMProxy.MarkModified(source.SMProxy)
+            source.InputString = polydata_text(data)
+            source.SMProxy.InvokeCommand("Reread")
         self.label.Text = (
             "%s: reference frame %d, frame %d (0..%d)\nmean %.3f %%, max %.3f %% of the diagonal\n"
             "shared colour scale%s"

@@ -138,19 +138,12 @@ class Study:
     def plan_heatmaps(self):
         """Whether heatmaps are rendered (a display), and of which reference
         frames when that is known before the fits."""
-        ranks = self.mpi_ranks() if self.options.heatmaps else 1
-        problem = display_problem() if self.options.heatmaps and ranks == 1 else None
-        if ranks > 1:
-            # Their pipeline holds fetched copies on the first rank, which the
-            # other ranks cannot render (they log an error on every frame).
-            say("note: the heatmaps are not rendered under MPI (%d ranks; errors.csv and the "
-                "plots are still written): for them run the study without mpiexec, with "
-                "--reference-frames and --heatmap-frames" % ranks)
-        elif problem:
+        problem = display_problem() if self.options.heatmaps else None
+        if problem:
             say("note: %s: heatmaps are skipped (errors.csv and the plots are still written); "
                 "run under xvfb-run -a -s \"-screen 0 1280x1024x24\" pvpython ... for them"
                 % problem)
-        self.render = self.options.heatmaps and problem is None and ranks == 1
+        self.render = self.options.heatmaps and problem is None
         self.heat_refs = None
         if self.options.heatmap_references is not None:
             self.heat_refs = clamp_frames(self.options.heatmap_references, self.sequence.count,
