@@ -1,7 +1,9 @@
 """The study on ParaView's MPI ranks (issue 12, item 2): `mpiexec -n 2 pvbatch
 dmat_study.py` on Data/creature spreads the fits and the per-frame baseline
 over both ranks (one Reference Frame Sweep) and writes the outputs of one
-process: errors.csv and heatmaps.csv byte for byte, the same best reference
+process, with the input read on the first rank and with it split over the
+ranks (Generate Global Ids, Redistribute DataSet, given to run_study as its
+source: this script, run with --split-driver): errors.csv and heatmaps.csv byte for byte, the same best reference
 frame, the same heatmaps (the first rank renders them with the other rank's
 empty pieces composited in: the pixels of one process, up to compositing's
 rounding); it exits 0 and no rank logs an error. A bad option still exits 2
@@ -45,6 +47,21 @@ def compare_heatmaps(one, two):
     return []
 
 
+def split_driver(argv):
+    """Under mpiexec pvbatch: the study of Data/creature split over the ranks,
+    with the study's command-line options `argv`."""
+    sys.path.insert(0, os.path.dirname(st.study_script()))
+    from paraview import simple
+    import dmat_study
+    from dmat_study.options import Options, build_parser
+
+    options = Options.from_args(build_parser().parse_args(argv))
+    reader = simple.OpenDataFile(st.CREATURE)
+    split = simple.RedistributeDataSet(Input=simple.GenerateGlobalIds(Input=reader))
+    dmat_study.run_study(options, source=split, source_name="creature")
+    return 0
+
+
 def main():
     mpiexec, pvbatch = shutil.which("mpiexec"), shutil.which("pvbatch")
     if not mpiexec or not pvbatch:
@@ -58,10 +75,13 @@ def main():
     failures = []
     with tempfile.TemporaryDirectory(prefix="dmat_study_mpi_") as tmp:
         outs = {}
-        for label, prefix, extra in (("1 process", [], ["--jobs", "1"]), ("2 ranks", mpi, [])):
-            out = os.path.join(tmp, label.replace(" ", "_"))
-            code, text = t.run_child(prefix + [pvbatch, script, st.CREATURE] + ARGS + extra + ["--out", out],
-                                     timeout=600, env=ONE_THREAD)
+        runs = (("1 process", [pvbatch, script, st.CREATURE, "--jobs", "1"]),
+                ("2 ranks", mpi + [pvbatch, script, st.CREATURE]),
+                ("2 ranks, split input", mpi + [pvbatch, os.path.abspath(__file__),
+                                                "--split-driver", st.CREATURE]))
+        for label, command in runs:
+            out = os.path.join(tmp, label.replace(" ", "_").replace(",", ""))
+            code, text = t.run_child(command + ARGS + ["--out", out], timeout=600, env=ONE_THREAD)
             errors = [l for l in text.splitlines() if "ERR|" in l or "Traceback" in l]
             print("== %s: exit %s, %d error lines" % (label, code, len(errors)))
             for line in [l for l in text.splitlines() if "MPI ranks" in l or "best reference" in l]:
@@ -69,28 +89,29 @@ def main():
             if code != 0 or errors:
                 failures.append("%s: exit %s %s %s" % (label, code, errors[:2], text[-400:]))
                 continue
-            if label == "2 ranks" and "on 2 MPI ranks" not in text:
+            if label != "1 process" and "on 2 MPI ranks" not in text:
                 failures.append("2 ranks: the study did not use the ranks:\n" + text[-600:])
             missing = [n for n in HEATMAPS if not os.path.isfile(os.path.join(out, n))]
             if missing or "heatmaps are skipped" in text:
                 failures.append("%s: heatmaps missing: %s\n%s" % (label, missing, text[-600:]))
             outs[label] = (out, text)
-        if len(outs) == 2:
-            one, two = outs["1 process"][0], outs["2 ranks"][0]
+        for other in [k for k in outs if k != "1 process"] if "1 process" in outs else []:
+            one, two = outs["1 process"][0], outs[other][0]
             for name in ("errors.csv", "heatmaps.csv"):
                 with open(os.path.join(one, name), "rb") as a, open(os.path.join(two, name), "rb") as b:
                     same = a.read() == b.read()
-                print("   %s: the same bytes: %s" % (name, same))
+                print("   %s, %s: the same bytes as 1 process: %s" % (other, name, same))
                 if not same:
-                    failures.append("%s differs between 1 process and 2 ranks" % name)
+                    failures.append("%s differs between 1 process and %s" % (name, other))
             for name in HEATMAPS:
                 failures += compare_heatmaps(os.path.join(one, name), os.path.join(two, name))
-            header, rows = st.read_csv(os.path.join(one, "errors.csv"))
+        if len(outs) == 3:
+            header, rows = st.read_csv(os.path.join(outs["1 process"][0], "errors.csv"))
             if "baseline_mean" not in header or len(rows) != 4 * 36:
                 failures.append("errors.csv: %d rows, header %s" % (len(rows), header))
             best = [[l for l in outs[k][1].splitlines() if l.startswith("best reference")]
                     for k in outs]
-            if best[0] != best[1] or not best[0]:
+            if len(set(map(tuple, best))) != 1 or not best[0]:
                 failures.append("the best reference frames differ: %s" % best)
         # A bad option under mpiexec: exit 2 with the message, no hang.
         code, text = t.run_child(mpi + [pvbatch, script, st.CREATURE, "--spheres", "1", "--out",
@@ -107,4 +128,7 @@ def main():
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    if sys.argv[1:2] == ["--split-driver"]:
+        split_driver(sys.argv[2:])  # no sys.exit: MPI finalizes (see dmat_study.py)
+    else:
+        sys.exit(main())

@@ -132,7 +132,18 @@ def shared_colour_range(surfaces, color_max=None):
     values = []
     for surface in surfaces:
         array = surface.GetPointData().GetArray("RelativeReconstructionError")
-        values += [array.GetValue(i) for i in range(array.GetNumberOfTuples())]
+        # A surface fetched from pieces (its input split over MPI ranks) has
+        # the points the pieces share more than once: each vertex counts
+        # once, by its global id, as in one process.
+        ids = surface.GetPointData().GetGlobalIds()
+        seen = set()
+        for i in range(array.GetNumberOfTuples()):
+            if ids is not None:
+                key = ids.GetTuple1(i)
+                if key in seen:
+                    continue
+                seen.add(key)
+            values.append(array.GetValue(i))
     values.sort()
     if color_max:
         color_range = (0.0, color_max)

@@ -65,6 +65,17 @@ def fit_parameter_limits(sm):
 
 
 def timesteps(proxy):
+    """The time steps of `proxy`'s output: a reader's own; a filter without
+    them of its own (Redistribute DataSet, Generate Global Ids, a Transform)
+    passes on its first input's."""
+    seen = set()
+    while "TimestepValues" not in proxy.ListProperties():
+        inputs = proxy.Input if "Input" in proxy.ListProperties() else None
+        inputs = inputs if isinstance(inputs, list) else [inputs]
+        if inputs[0] is None or id(inputs[0]) in seen:
+            return []
+        seen.add(id(inputs[0]))
+        proxy = inputs[0]
     values = proxy.TimestepValues
     if values is None:
         return []
