@@ -12,6 +12,9 @@
 #include "dmat/EnvelopeQuery.h"
 #include "dmat/MaFile.h"
 #include "dmat/ObjFile.h"
+#include "dmat/Timing.h"
+
+#include "BenchmarkMedian.h"
 
 #include <algorithm>
 #include <chrono>
@@ -23,19 +26,9 @@
 
 namespace
 {
-using Clock = std::chrono::steady_clock;
-
-double median(std::vector<double> v)
-{
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n == 0 ? 0.0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
-}
-
-double secondsSince(Clock::time_point start)
-{
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
+using dmat::Clock;
+using dmat::secondsSince;
+using dmat_bench::median;
 } // namespace
 
 int main(int argc, char** argv)

@@ -17,6 +17,8 @@
 #include "dmat/ObjFile.h"
 #include "dmat/SequenceFitter.h"
 
+#include "BenchmarkMedian.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -30,12 +32,7 @@ namespace
 {
 using Clock = std::chrono::steady_clock;
 
-double median(std::vector<double> v)
-{
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n == 0 ? 0.0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
-}
+using dmat_bench::median;
 
 std::vector<double> parseList(const std::string& text)
 {
