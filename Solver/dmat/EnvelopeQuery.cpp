@@ -135,11 +135,12 @@ EnvelopeQuery::EnvelopeQuery(const std::vector<Vec3>& centers, const std::vector
   nodes_.reserve(2 * count / kLeafSize + 2);
   if (count > 0)
   {
-    build(0, count, boxCentres);
+    build(0, count, boxCentres, centers, radii);
   }
 }
 
-int EnvelopeQuery::build(int begin, int end, const std::vector<Vec3>& boxCentres)
+int EnvelopeQuery::build(int begin, int end, const std::vector<Vec3>& boxCentres,
+  const std::vector<Vec3>& centers, const std::vector<double>& radii)
 {
   const int index = static_cast<int>(nodes_.size());
   nodes_.emplace_back();
@@ -161,6 +162,19 @@ int EnvelopeQuery::build(int begin, int end, const std::vector<Vec3>& boxCentres
     centreLo = centreLo.cwiseMin(boxCentres[j]);
     centreHi = centreHi.cwiseMax(boxCentres[j]);
   }
+  // A ball around every sphere below: tighter than the box for a compact
+  // cluster, where v can be inside the box and far from every sphere.
+  node.ballCentre = 0.5 * node.envelopeLo + 0.5 * node.envelopeHi;
+  node.ballRadius = 0.0;
+  for (int i = begin; i < end; ++i)
+  {
+    const Primitive& p = primitives_[order_[i]];
+    for (int k = 0; k < p.size; ++k)
+    {
+      node.ballRadius = std::max(node.ballRadius,
+        (centers[p.spheres[k]] - node.ballCentre).norm() + radii[p.spheres[k]]);
+    }
+  }
   if (end - begin <= kLeafSize)
   {
     node.first = begin;
@@ -178,8 +192,8 @@ int EnvelopeQuery::build(int begin, int end, const std::vector<Vec3>& boxCentres
       return boxCentres[a][axis] < boxCentres[b][axis] ||
         (boxCentres[a][axis] == boxCentres[b][axis] && a < b);
     });
-  node.first = build(begin, middle, boxCentres);
-  node.right = build(middle, end, boxCentres);
+  node.first = build(begin, middle, boxCentres, centers, radii);
+  node.right = build(middle, end, boxCentres, centers, radii);
   node.count = 0;
   nodes_[index] = node;
   return index;
@@ -208,7 +222,8 @@ PrimitiveHit EnvelopeQuery::search(const Vec3& v, int hint, Value value, bool si
   // outside every primitive, and sd >= its distance to that box, which is
   // tighter for small spheres next to a large one.
   const auto nodeBound = [&](const Node& node) {
-    const double outside = boxDistance(v, node.envelopeLo, node.envelopeHi) - boundSlack_;
+    const double outside = std::max(boxDistance(v, node.envelopeLo, node.envelopeHi),
+                             (v - node.ballCentre).norm() - node.ballRadius) - boundSlack_;
     if (outside > 0.0)
     {
       return outside;

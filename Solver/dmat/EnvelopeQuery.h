@@ -42,12 +42,15 @@ private:
     Vec3 lo, hi; ///< the box of the centres of the primitives below
     double maxRadius = 0.0;
     Vec3 envelopeLo, envelopeHi; ///< the box of their spheres (centre +- radius)
+    Vec3 ballCentre;             ///< a ball containing their spheres
+    double ballRadius = 0.0;
     int first = 0; ///< leaf: first index into order_; inner: left child
     int count = 0; ///< leaf: number of primitives; inner: 0
     int right = -1;
   };
 
-  int build(int begin, int end, const std::vector<Vec3>& boxCentres);
+  int build(int begin, int end, const std::vector<Vec3>& boxCentres,
+    const std::vector<Vec3>& centers, const std::vector<double>& radii);
   template <class Value>
   PrimitiveHit search(const Vec3& v, int hint, Value value, bool signedBound) const;
 
