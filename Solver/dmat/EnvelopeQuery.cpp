@@ -77,8 +77,6 @@ EnvelopeQuery::EnvelopeQuery(const std::vector<Vec3>& centers, const std::vector
   primLo_.resize(count);
   primHi_.resize(count);
   primMaxRadius_.resize(count);
-  primEnvelopeLo_.resize(count);
-  primEnvelopeHi_.resize(count);
   primAxis_.resize(count);
   std::vector<Vec3> boxCentres(count);
   double extent = 0.0;
@@ -89,7 +87,6 @@ EnvelopeQuery::EnvelopeQuery(const std::vector<Vec3>& centers, const std::vector
     const Primitive& p = primitives_[j];
     Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
     Vec3 hi = -lo;
-    Vec3 envelopeLo = lo, envelopeHi = hi;
     double maxRadius = 0.0;
     for (int k = 0; k < p.size; ++k)
     {
@@ -97,15 +94,11 @@ EnvelopeQuery::EnvelopeQuery(const std::vector<Vec3>& centers, const std::vector
       const double r = radii.at(p.spheres[k]);
       lo = lo.cwiseMin(c);
       hi = hi.cwiseMax(c);
-      envelopeLo = envelopeLo.cwiseMin(c - Vec3::Constant(r));
-      envelopeHi = envelopeHi.cwiseMax(c + Vec3::Constant(r));
       maxRadius = std::max(maxRadius, r);
+      extent = std::max(extent, c.cwiseAbs().maxCoeff() + r);
     }
     primLo_[j] = lo;
     primHi_[j] = hi;
-    primEnvelopeLo_[j] = envelopeLo;
-    primEnvelopeHi_[j] = envelopeHi;
-    extent = std::max({extent, envelopeLo.cwiseAbs().maxCoeff(), envelopeHi.cwiseAbs().maxCoeff()});
     // A cone's centres lie on a segment, a slab's in a plane: the distance
     // to it bounds the distance to the centres' hull from below more
     // tightly than their box does.
@@ -157,8 +150,14 @@ int EnvelopeQuery::build(int begin, int end, const std::vector<Vec3>& boxCentres
     node.lo = node.lo.cwiseMin(primLo_[j]);
     node.hi = node.hi.cwiseMax(primHi_[j]);
     node.maxRadius = std::max(node.maxRadius, primMaxRadius_[j]);
-    node.envelopeLo = node.envelopeLo.cwiseMin(primEnvelopeLo_[j]);
-    node.envelopeHi = node.envelopeHi.cwiseMax(primEnvelopeHi_[j]);
+    const Primitive& p = primitives_[j];
+    for (int k = 0; k < p.size; ++k)
+    {
+      const Vec3& c = centers[p.spheres[k]];
+      const double r = radii[p.spheres[k]];
+      node.envelopeLo = node.envelopeLo.cwiseMin(c - Vec3::Constant(r));
+      node.envelopeHi = node.envelopeHi.cwiseMax(c + Vec3::Constant(r));
+    }
     centreLo = centreLo.cwiseMin(boxCentres[j]);
     centreHi = centreHi.cwiseMax(boxCentres[j]);
   }
@@ -218,9 +217,9 @@ PrimitiveHit EnvelopeQuery::search(const Vec3& v, int hint, Value value, bool si
   // Lower bounds of the value over primitives whose centres lie in a box
   // and whose radii are at most maxRadius: sd = min_t |v - c(t)| - r(t) >=
   // (distance to the box) - maxRadius, and |sd| >= max(0, that). When v is
-  // outside the box of the primitives' spheres (centre +- radius), it is
-  // outside every primitive, and sd >= its distance to that box, which is
-  // tighter for small spheres next to a large one.
+  // outside the box of the primitives' spheres (centre +- radius) or the
+  // node's ball around them, it is outside every primitive, and sd >= its
+  // distance to them, which is tighter for small spheres next to a large one.
   const auto nodeBound = [&](const Node& node) {
     const double outside = std::max(boxDistance(v, node.envelopeLo, node.envelopeHi),
                              (v - node.ballCentre).norm() - node.ballRadius) - boundSlack_;

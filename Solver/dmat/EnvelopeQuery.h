@@ -58,7 +58,6 @@ private:
   std::vector<PrimitiveShape> shapes_; ///< per primitive
   std::vector<Vec3> primLo_, primHi_;
   std::vector<double> primMaxRadius_;
-  std::vector<Vec3> primEnvelopeLo_, primEnvelopeHi_;
   /// A cone's two centres; a slab's first centre and unit normal (zero when
   /// its centres are collinear).
   std::vector<std::pair<Vec3, Vec3>> primAxis_;
