@@ -13,6 +13,7 @@ dmat::FitParameters fitParameters(const FitProperties& properties)
   }
   dmat::FitParameters parameters;
   parameters.arapWeight = properties.arapWeight;
+  parameters.updateArapWeight = properties.updateArapWeight;
   parameters.maxIterations = properties.maxIterations;
   parameters.tolerance = properties.convergenceTolerance;
   parameters.optimizeRadii = properties.optimizeRadii;

@@ -13,6 +13,7 @@ namespace dmat_vtk
 struct FitProperties
 {
   double arapWeight;
+  double updateArapWeight;
   int maxIterations;
   double convergenceTolerance;
   bool optimizeRadii;

@@ -834,7 +834,7 @@ vtkDeformableMedialMesh::PassOutcome vtkDeformableMedialMesh::StoppedPass(
 
 dmat::FitParameters vtkDeformableMedialMesh::SolverParameters() const
 {
-  return dmat_vtk::fitParameters({this->ARAPWeight, this->MaxIterations,
+  return dmat_vtk::fitParameters({this->ARAPWeight, this->ARAPWeightAfterUpdates, this->MaxIterations,
     this->ConvergenceTolerance, this->OptimizeRadii, this->CorrespondenceRule});
 }
 
@@ -1169,6 +1169,7 @@ void vtkDeformableMedialMesh::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "AutomaticReferenceFrame: " << this->AutomaticReferenceFrame << "\n"
      << indent << "NumberOfSpheres: " << this->NumberOfSpheres << "\n"
      << indent << "ARAPWeight: " << this->ARAPWeight << "\n"
+     << indent << "ARAPWeightAfterUpdates: " << this->ARAPWeightAfterUpdates << "\n"
      << indent << "MaxIterations: " << this->MaxIterations << "\n"
      << indent << "ConvergenceTolerance: " << this->ConvergenceTolerance << "\n"
      << indent << "OptimizeRadii: " << this->OptimizeRadii << "\n"

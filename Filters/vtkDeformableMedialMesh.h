@@ -94,9 +94,14 @@ public:
   /// the medial axis transform when no ReferenceMedialMesh is given (200).
   vtkSetMacro(NumberOfSpheres, int);
   vtkGetMacro(NumberOfSpheres, int);
-  /// w of Eq. (8), > 0 (default 0.1).
+  /// w of Eq. (8), > 0, while a frame is fitted to the reference frame's
+  /// correspondences (default 0.1).
   vtkSetMacro(ARAPWeight, double);
   vtkGetMacro(ARAPWeight, double);
+  /// w once a frame's footprints are its own (after a footprint update, or
+  /// from its neighbour's fit), > 0 (default 0.01).
+  vtkSetMacro(ARAPWeightAfterUpdates, double);
+  vtkGetMacro(ARAPWeightAfterUpdates, double);
   /// Iteration cap of each stage (default 50).
   vtkSetMacro(MaxIterations, int);
   vtkGetMacro(MaxIterations, int);
@@ -219,6 +224,7 @@ private:
   bool AutomaticReferenceFrame = false;
   int NumberOfSpheres = 200;
   double ARAPWeight = 0.1;
+  double ARAPWeightAfterUpdates = 0.01;
   int MaxIterations = 50;
   double ConvergenceTolerance = 1e-6;
   bool OptimizeRadii = true;

@@ -51,6 +51,8 @@ public:
   vtkGetMacro(NumberOfSpheres, int);
   vtkSetMacro(ARAPWeight, double);
   vtkGetMacro(ARAPWeight, double);
+  vtkSetMacro(ARAPWeightAfterUpdates, double);
+  vtkGetMacro(ARAPWeightAfterUpdates, double);
   vtkSetMacro(MaxIterations, int);
   vtkGetMacro(MaxIterations, int);
   vtkSetMacro(ConvergenceTolerance, double);
@@ -92,6 +94,7 @@ private:
   int BaselineStride = 0;
   int NumberOfSpheres = 200;
   double ARAPWeight = 0.1;
+  double ARAPWeightAfterUpdates = 0.01;
   int MaxIterations = 50;
   double ConvergenceTolerance = 1e-6;
   bool OptimizeRadii = true;

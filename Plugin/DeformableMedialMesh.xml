@@ -151,9 +151,22 @@
         <!-- A text field, not a slider: the useful values span decades. -->
         <DoubleRangeDomain name="range" min="0.0001" />
         <Documentation>
-          Weight w of the as-rigid-as-possible term (Eq. (8)): larger keeps each primitive's spheres
-          moving more rigidly, smaller follows the surface more freely. Must be positive. The
-          recommended range, and how it was measured: the README, "Filters and properties".
+          Weight w of the as-rigid-as-possible term (Eq. (8)) while a frame is fitted to the
+          reference frame's correspondences (its first round, and the appendix's fit throughout):
+          larger keeps each primitive's spheres moving more rigidly, smaller follows the surface
+          more freely. Must be positive. The recommended range, and how it was measured: the
+          README, "Filters and properties".
+        </Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="ARAPWeightAfterUpdates" label="ARAP Weight After Updates"
+                            command="SetARAPWeightAfterUpdates" number_of_elements="1"
+                            default_values="0.01">
+        <DoubleRangeDomain name="range" min="0.0001" />
+        <Documentation>
+          The ARAP weight w once a frame's footprints are its own: after a footprint update, or
+          from its neighbour's fit. The data term then says where each vertex's footprint is, and a
+          weaker prior lets the primitives follow the surface (0.01 lowered the mean error on every
+          sequence of the README's Accuracy table). Must be positive.
         </Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="MaxIterations" command="SetMaxIterations" number_of_elements="1"
@@ -275,6 +288,7 @@
       </PropertyGroup>
       <PropertyGroup label="Fit">
         <Property name="ARAPWeight" />
+        <Property name="ARAPWeightAfterUpdates" />
         <Property name="OptimizeRadii" />
         <Property name="CorrespondenceRule" />
         <Property name="MaxIterations" />

@@ -66,6 +66,12 @@
         <DoubleRangeDomain name="range" min="0.0001" />
         <Documentation>As Deformable Medial Mesh's ARAP Weight (Eq. (8)).</Documentation>
       </DoubleVectorProperty>
+      <DoubleVectorProperty name="ARAPWeightAfterUpdates" label="ARAP Weight After Updates"
+                            command="SetARAPWeightAfterUpdates" number_of_elements="1"
+                            default_values="0.01">
+        <DoubleRangeDomain name="range" min="0.0001" />
+        <Documentation>As Deformable Medial Mesh's ARAP Weight After Updates.</Documentation>
+      </DoubleVectorProperty>
       <IntVectorProperty name="MaxIterations" command="SetMaxIterations" number_of_elements="1"
                          default_values="50" panel_visibility="advanced">
         <IntRangeDomain name="range" min="1" />

@@ -47,6 +47,12 @@ void FitParameters::validate() const
     throw std::invalid_argument("ARAP weight must be positive and finite (got " +
       std::to_string(arapWeight) + ")");
   }
+  if (!(updateArapWeight > 0.0) || !std::isfinite(updateArapWeight))
+  {
+    throw std::invalid_argument("ARAP weight after footprint updates must be positive and "
+                                "finite (got " +
+      std::to_string(updateArapWeight) + ")");
+  }
   if (maxIterations < 1 || maxIterations > 100000)
   {
     throw std::invalid_argument(

@@ -30,13 +30,28 @@ const char* frameStartName(FrameStart start);
 
 struct FitParameters
 {
-  /// w in Eq. (8). Must be positive: primitives without correspondences get
-  /// their rotation, and untouched spheres their position, from W_j alone.
-  /// 0.1: with footprint updates the lowest mean error on horse-gallop,
-  /// cat-poses, Data/creature and Data/bending-tube alike (0.03 lets spheres
-  /// no vertex holds drift: stage 2 dropped, spikes in the max); the
-  /// appendix's fit (footprintUpdates 0) was measured best at 1 (METHOD.md).
+  /// w in Eq. (8) while a frame is fitted to the reference frame's
+  /// correspondences (the first round of the reference frame and of a start
+  /// carried from it, and the appendix's fit throughout). Must be positive:
+  /// primitives without correspondences get their rotation, and untouched
+  /// spheres their position, from W_j alone. Those footprints are stale far
+  /// from the reference frame, and the fit must lean on the rigidity of the
+  /// primitives: one w for every round, 0.1 was the lowest mean error on
+  /// horse-gallop, cat-poses, Data/creature and Data/bending-tube alike
+  /// (0.03 let spheres no vertex holds drift); the appendix's fit
+  /// (footprintUpdates 0) was measured best at 1 (METHOD.md).
   double arapWeight = 0.1;
+  /// w in the rounds after a footprint update (and from a neighbour's fit,
+  /// which brings its own): the footprints are then the frame's own, the
+  /// data term says where each vertex's footprint is, and a weaker prior
+  /// lets the primitives bend and stretch with the surface. 0.01 against one
+  /// w of 0.1, 200 spheres, reference frame 0: sequence mean lower on all
+  /// five of horse-gallop 1.101e-3 (1.160e-3), cat-poses 1.974e-3 (2.896e-3),
+  /// Data/creature, Data/creature-curl and Data/bending-tube 4.40e-5 (6.41e-5),
+  /// and so is the mean of the per-frame max; one w of 0.01 in every round
+  /// doubles the tube's error (1.16e-4), and 0.003 after updates does too
+  /// (README "Accuracy").
+  double updateArapWeight = 0.01;
   /// Levenberg-Marquardt damping lambda of the stage-2 solves
   /// (CenterRadiusSolver::solve) with footprint updates: steps along
   /// directions E hardly constrains stay short.

@@ -79,7 +79,8 @@ FrameFitter::FrameFitter(const MedialMesh& reference, std::vector<Primitive> pri
   , reference_(reference)
 {
   parameters_.validate();
-  referenceModel_ = buildModel(std::move(primitives), std::move(correspondences));
+  referenceModel_ = buildArapModel(
+    reference_, std::move(primitives), std::move(correspondences), parameters_.arapWeight);
   solvers_ = std::make_unique<Solvers>(referenceModel_);
   solvers_->factored = &referenceModel_;
   radiusBounds_.resize(reference.radii.size());
@@ -93,11 +94,10 @@ FrameFitter::~FrameFitter() = default;
 
 const ArapModel& FrameFitter::model() const { return referenceModel_; }
 
-ArapModel FrameFitter::buildModel(
-  std::vector<Primitive> primitives, std::vector<Correspondence> correspondences) const
+ArapModel FrameFitter::buildUpdateModel(std::vector<Primitive> primitives,
+  std::vector<Correspondence> correspondences, double weight) const
 {
-  return buildArapModel(
-    reference_, std::move(primitives), std::move(correspondences), parameters_.arapWeight);
+  return buildArapModel(reference_, std::move(primitives), std::move(correspondences), weight);
 }
 
 double sampledEnvelopeError(const std::vector<Vec3>& vertices, const std::vector<Vec3>& centers,
@@ -121,6 +121,14 @@ double sampledEnvelopeError(const std::vector<Vec3>& vertices, const std::vector
 bool envelopeRanAway(const std::vector<Vec3>& vertices, const std::vector<Vec3>& centers,
   const std::vector<double>& radii, const std::vector<double>& radiusBounds)
 {
+  return !spheresOutsideFrame(vertices, centers, radii, radiusBounds).empty();
+}
+
+std::vector<int> spheresOutsideFrame(const std::vector<Vec3>& vertices,
+  const std::vector<Vec3>& centers, const std::vector<double>& radii,
+  const std::vector<double>& radiusBounds)
+{
+  std::vector<int> outside;
   Vec3 lo = vertices.front(), hi = lo;
   for (const Vec3& v : vertices)
   {
@@ -140,10 +148,10 @@ bool envelopeRanAway(const std::vector<Vec3>& vertices, const std::vector<Vec3>&
     if (!((centers[l] - r).cwiseMax(lo) == centers[l] - r) ||
       !((centers[l] + r).cwiseMin(hi) == centers[l] + r))
     {
-      return true;
+      outside.push_back(static_cast<int>(l));
     }
   }
-  return false;
+  return outside;
 }
 
 bool FrameFitter::radiusGlobalStep(const ArapModel& model, const FrameMoments& moments,
@@ -330,6 +338,36 @@ FrameFit FrameFitter::fitFrom(const std::vector<Vec3>& vertices,
   const std::vector<Correspondence>* correspondences, const std::function<bool()>& cancelled,
   bool startMeasured)
 {
+  FrameFit fit = fitWithUpdateWeight(vertices, centers, radii, correspondences, cancelled,
+    startMeasured, parameters_.updateArapWeight);
+  if (parameters_.footprintUpdates == 0 || parameters_.updateArapWeight == parameters_.arapWeight)
+  {
+    return fit;
+  }
+  // The weaker prior of the frame's own footprints can let a sphere that the
+  // data hardly holds (its vertices' coordinates on it near 0) drift out of
+  // the frame, in stage 1 or in a stage 2 past its damping retries
+  // (measured: the cat, poses 4 and 6 from pose 0, and poses 3, 4 and 7 with
+  // Q-MAT's mesh of pose 1). Such a frame is fitted again with the
+  // reference frame's w throughout, whose fit is kept.
+  if (!fit.stage2Rejected &&
+    spheresOutsideFrame(vertices, fit.centers, fit.radii, radiusBounds_).empty())
+  {
+    return fit;
+  }
+  FrameFit strong = fitWithUpdateWeight(
+    vertices, centers, radii, correspondences, cancelled, startMeasured, parameters_.arapWeight);
+  strong.strongPriorRefit = true;
+  strong.stage1Iterations += fit.stage1Iterations;
+  strong.stage2Iterations += fit.stage2Iterations;
+  return strong;
+}
+
+FrameFit FrameFitter::fitWithUpdateWeight(const std::vector<Vec3>& vertices,
+  const std::vector<Vec3>& centers, const std::vector<double>& radii,
+  const std::vector<Correspondence>* correspondences, const std::function<bool()>& cancelled,
+  bool startMeasured, double updateWeight)
+{
   checkStart(vertices, centers, radii);
   const auto checkCancel = [&]() {
     if (cancelled && cancelled())
@@ -351,7 +389,7 @@ FrameFit FrameFitter::fitFrom(const std::vector<Vec3>& vertices,
   const ArapModel* model = &referenceModel_;
   if (correspondences)
   {
-    roundModels[current] = buildModel(primitives, *correspondences);
+    roundModels[current] = buildUpdateModel(primitives, *correspondences, updateWeight);
     model = &roundModels[current];
     solvers_->factored = nullptr; // the slot may hold an earlier fit's model
   }
@@ -449,7 +487,7 @@ FrameFit FrameFitter::fitFrom(const std::vector<Vec3>& vertices,
     }
     setHints(next);
     current = 1 - current;
-    roundModels[current] = buildModel(primitives, std::move(next));
+    roundModels[current] = buildUpdateModel(primitives, std::move(next), updateWeight);
     model = &roundModels[current];
     solvers_->factored = nullptr;
   }

@@ -52,6 +52,10 @@ struct FrameFit
   int stage2Drops = 0;
   /// Stage-2 runs that ran away and were repeated with more damping.
   int dampingRetries = 0;
+  /// The fit with updateArapWeight was not clean (its kept round dropped
+  /// stage 2, or a sphere left the frame, see envelopeRanAway) and the frame
+  /// was fitted again with arapWeight throughout: this is that fit.
+  bool strongPriorRefit = false;
 };
 
 /// The mean distance to the envelope of every k-th vertex (at most 1000 of
@@ -66,6 +70,10 @@ double sampledEnvelopeError(const std::vector<Vec3>& vertices, const std::vector
 /// are not counted: they are as small as they may be.
 bool envelopeRanAway(const std::vector<Vec3>& vertices, const std::vector<Vec3>& centers,
   const std::vector<double>& radii, const std::vector<double>& radiusBounds = {});
+/// The spheres that do so, ascending.
+std::vector<int> spheresOutsideFrame(const std::vector<Vec3>& vertices,
+  const std::vector<Vec3>& centers, const std::vector<double>& radii,
+  const std::vector<double>& radiusBounds = {});
 
 class FrameFitter
 {
@@ -101,6 +109,12 @@ private:
   FrameFit fitFrom(const std::vector<Vec3>& vertices, const std::vector<Vec3>& centers,
     const std::vector<double>& radii, const std::vector<Correspondence>* correspondences,
     const std::function<bool()>& cancelled, bool startMeasured);
+  /// One fit of the frame, with w = `updateWeight` once its footprints are
+  /// its own.
+  FrameFit fitWithUpdateWeight(const std::vector<Vec3>& vertices,
+    const std::vector<Vec3>& centers, const std::vector<double>& radii,
+    const std::vector<Correspondence>* correspondences, const std::function<bool()>& cancelled,
+    bool startMeasured, double updateWeight);
   struct Footprints;
   /// One stage (stage 1: withRadii false) of local and global steps from
   /// `state`, up to maxIterations; returns the iterations run.
@@ -129,8 +143,9 @@ private:
     const std::vector<Vec3>& vertices, double energyBefore, double damping, FrameFit& state);
   Footprints measure(const std::vector<Vec3>& vertices, const FrameFit& state,
     const std::vector<int>& hints) const;
-  ArapModel buildModel(
-    std::vector<Primitive> primitives, std::vector<Correspondence> correspondences) const;
+  /// The model of footprints on the frame itself, with `weight`.
+  ArapModel buildUpdateModel(std::vector<Primitive> primitives,
+    std::vector<Correspondence> correspondences, double weight) const;
 
   FitParameters parameters_;
   MedialMesh reference_;

@@ -185,8 +185,9 @@ std::vector<T> SequenceFit::onFrameVertices(const std::vector<T>& fitted, const 
 }
 
 FrameFit SequenceFit::fitFromNeighbour(int k, const std::vector<Vec3>& vertices,
-  const std::function<bool()>& cancelled, FrameStart& taken)
+  const std::function<bool()>& cancelled, FrameResult& out)
 {
+  FrameStart& taken = out.start;
   // Its neighbour towards the reference frame, or the reference mesh carried
   // to this frame. With footprint updates the neighbour's fit is carried too
   // (by the surface's motion from the neighbour's frame), with the
@@ -234,7 +235,29 @@ FrameFit SequenceFit::fitFromNeighbour(int k, const std::vector<Vec3>& vertices,
   {
     return fitter_->fit(vertices, carried, near.radii, cancelled);
   }
-  return fitter_->fit(vertices, carried, near.radii, nearFootprints, cancelled);
+  FrameFit fit = fitter_->fit(vertices, carried, near.radii, nearFootprints, cancelled);
+  if (fit.stage2Rejected)
+  {
+    // Stage 2 ran away from the neighbour's fit even after its retries (the
+    // neighbour's spheres can carry a drift the frame cannot hold; measured:
+    // the cat from pose 0, pose 6): the frame is fitted from the reference
+    // mesh carried to it as well, and that fit kept if its stage 2 holds.
+    if (transferred.empty())
+    {
+      transferred = transferredCenters(
+        primitives, correspondences_, referenceVertices_, vertices, reference_.centers);
+    }
+    FrameFit other = fitter_->fit(vertices, transferred, reference_.radii, cancelled);
+    if (!other.stage2Rejected)
+    {
+      taken = FrameStart::Transferred;
+      out.neighbourStartDropped = true;
+      other.stage1Iterations += fit.stage1Iterations;
+      other.stage2Iterations += fit.stage2Iterations;
+      return other;
+    }
+  }
+  return fit;
 }
 
 const FrameResult& SequenceFit::fitFrame(
@@ -255,7 +278,7 @@ const FrameResult& SequenceFit::fitFrame(
   }
   else
   {
-    fit = fitFromNeighbour(k, vertices, cancelled, out.start);
+    fit = fitFromNeighbour(k, vertices, cancelled, out);
   }
   out.fitSeconds = secondsSince(fitStart);
   return record(k, vertices, std::move(fit), std::move(out));
@@ -341,6 +364,7 @@ const FrameResult& SequenceFit::record(
   out.boundedSteps = fit.boundedSteps;
   out.radiiAtBound = fit.radiiAtBound;
   out.stage2Rejected = fit.stage2Rejected;
+  out.strongPriorRefit = fit.strongPriorRefit;
   out.rounds = fit.rounds;
   out.keptRound = fit.keptRound;
   if (k == result_.referenceFrame)

@@ -48,6 +48,11 @@ struct FrameResult
   int boundedSteps = 0;
   int radiiAtBound = 0;
   bool stage2Rejected = false; ///< stage 2 ran away and the frame kept stage 1 (FrameFit)
+  /// FrameFit::strongPriorRefit: fitted again with arapWeight throughout.
+  bool strongPriorRefit = false;
+  /// Stage 2 ran away from the neighbour's fit, and the frame was fitted
+  /// again from the reference mesh carried to it (start Transferred).
+  bool neighbourStartDropped = false;
   int rounds = 0;     ///< FrameFit::rounds
   int keptRound = 0;  ///< FrameFit::keptRound
   /// The start taken (FrameStart::Neighbour or ::Transferred; the reference
@@ -147,8 +152,10 @@ private:
   /// Per fitted vertex -> per frame vertex (`unreferenced` for the others).
   template <typename T>
   std::vector<T> onFrameVertices(const std::vector<T>& fitted, const T& unreferenced) const;
+  /// The fit of frame k from its neighbour's side; `out` gets the start
+  /// taken and whether the neighbour's start was given up.
   FrameFit fitFromNeighbour(int k, const std::vector<Vec3>& vertices,
-    const std::function<bool()>& cancelled, FrameStart& taken);
+    const std::function<bool()>& cancelled, FrameResult& out);
   const FrameResult& record(int k, const std::vector<Vec3>& vertices, FrameFit fit, FrameResult out);
 
   std::vector<std::string> frameNames_;

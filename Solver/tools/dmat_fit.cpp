@@ -41,7 +41,10 @@ const char* const kUsage =
   "  --spheres N            spheres of the computed reference medial mesh (default 200)\n"
   "  --reference-frame K    0-based reference frame (default 0), or 'auto': the most\n"
   "                         extended pose (largest principal-axes box diagonal)\n"
-  "  --arap-weight W        ARAP weight w of Eq. (8), > 0 (default 0.1)\n"
+  "  --arap-weight W        ARAP weight w of Eq. (8), > 0, with the reference frame's\n"
+  "                         footprints (default 0.1; the appendix's fit throughout)\n"
+  "  --update-arap-weight W  w once a frame's footprints are its own (after an update,\n"
+  "                         or from a neighbour's fit), > 0 (default 0.01)\n"
   "  --max-iterations N     iteration cap of each stage (default 50)\n"
   "  --tolerance T          relative energy decrease that ends a stage (default 1e-6)\n"
   "  --no-radii             stage 1 only: radii stay those of the reference mesh\n"
@@ -202,6 +205,10 @@ bool parseFitOption(const std::string& arg, const std::function<std::string()>& 
   if (arg == "--arap-weight")
   {
     p.arapWeight = parseNumber(arg, value());
+  }
+  else if (arg == "--update-arap-weight")
+  {
+    p.updateArapWeight = parseNumber(arg, value());
   }
   else if (arg == "--max-iterations")
   {
@@ -476,9 +483,11 @@ void printReport(const Options& o, int frameCount, const dmat::RefinedSequence& 
     result.unfittedReferenceErrors.max);
   std::printf("%6s %12s %12s %12s %6s %6s %14s %6s %8s %6s %11s\n", "frame", "mean", "rms",
     "max", "it1", "it2", "energy", "bound", "stage2", "rounds", "start");
-  int dropped = 0;
+  int dropped = 0, strong = 0, restarted = 0;
   for (const dmat::FrameResult& f : result.frames)
   {
+    strong += f.strongPriorRefit;
+    restarted += f.neighbourStartDropped;
     std::printf("%6d %12.4e %12.4e %12.4e %6d %6d %14.6e %6d %8s %3d/%-2d %11s\n", f.frame,
       f.errors.mean, f.errors.rms, f.errors.max, f.stage1Iterations, f.stage2Iterations,
       f.energy, f.radiiAtBound, f.stage2Rejected ? "dropped" : "kept", f.keptRound + 1,
@@ -488,6 +497,18 @@ void printReport(const Options& o, int frameCount, const dmat::RefinedSequence& 
   if (dropped > 0)
   {
     std::printf("stage 2 ran away on %d frames, which keep their stage-1 fit\n", dropped);
+  }
+  if (strong > 0)
+  {
+    std::printf("%d frames fitted again with --arap-weight throughout (with "
+                "--update-arap-weight a sphere left the frame or stage 2 ran away)\n",
+      strong);
+  }
+  if (restarted > 0)
+  {
+    std::printf("%d frames fitted again from the carried reference mesh (stage 2 ran away "
+                "from the neighbour's fit)\n",
+      restarted);
   }
   if (o.target.any())
   {

@@ -135,7 +135,8 @@ class Fit:
         self.proxy.GetClientSideObject().SetAbortExecute(0)
         self.proxy.Input = READER
         self.proxy.ReferenceMedialMesh = MEDIAL
-        for name, value in (("ReferenceFrame", 0), ("ARAPWeight", 1.0), ("MaxIterations", 50),
+        for name, value in (("ReferenceFrame", 0), ("ARAPWeight", 1.0),
+                            ("ARAPWeightAfterUpdates", 0.01), ("MaxIterations", 50),
                             ("ConvergenceTolerance", 1e-6), ("OptimizeRadii", 1),
                             ("CorrespondenceRule", 0)):
             setattr(self.proxy, name, value)
@@ -652,6 +653,12 @@ def bad_parameter(name, bad_values, good_value, *phrases):
 def arap_weight_not_positive():
     """ARAPWeight 0 and -1: 'ARAP weight'"""
     bad_parameter("ARAPWeight", (0.0, -1.0), 1.0, "ARAP weight")
+
+
+@case
+def update_arap_weight_not_positive():
+    """ARAPWeightAfterUpdates 0 and -1: 'ARAP weight after footprint updates'"""
+    bad_parameter("ARAPWeightAfterUpdates", (0.0, -1.0), 0.01, "ARAP weight after footprint updates")
 
 
 @case

@@ -53,6 +53,7 @@ def check_sequence(name, frames, medial, reference_frame=0, weight=1.0):
     # Defaults as documented.
     assert fit.MaxIterations == 50 and abs(fit.ConvergenceTolerance - 1e-6) < 1e-18
     assert fit.OptimizeRadii == 1 and fit.NumberOfSpheres == 200
+    assert abs(fit.ARAPWeightAfterUpdates - 0.01) < 1e-15, fit.ARAPWeightAfterUpdates
 
     with tempfile.TemporaryDirectory() as out:
         rows = run_dmat_fit(frames, medial, out,
@@ -144,6 +145,18 @@ def check_sequence(name, frames, medial, reference_frame=0, weight=1.0):
     fit.ARAPWeight = weight
     fit.UpdatePipeline(steps[0])
     assert sm.Fetch(fit, idx=0).GetFieldData().GetArray("FitCount").GetValue(0) == 3
+    # So does the weight after footprint updates, and it reaches the solver:
+    # the last frame's errors change with it.
+    def last_frame_mean():
+        table = sm.Fetch(fit, idx=2)
+        return table.GetColumnByName("MeanError").GetValue(table.GetNumberOfRows() - 1)
+    default_mean = last_frame_mean()
+    fit.ARAPWeightAfterUpdates = 0.1
+    fit.UpdatePipeline(steps[0])
+    assert sm.Fetch(fit, idx=0).GetFieldData().GetArray("FitCount").GetValue(0) == 4
+    assert last_frame_mean() != default_mean, default_mean
+    fit.ARAPWeightAfterUpdates = 0.01
+    fit.UpdatePipeline(steps[0])
 
     # SaveData writes the fitted medial mesh as .ma; it reads back unchanged.
     with tempfile.TemporaryDirectory() as out:

@@ -323,6 +323,11 @@ TEST(Fit, BadInputGetsAClearError)
   }
   {
     FitParameters p;
+    p.updateArapWeight = -0.01;
+    expectError(tube.frames, tube.medial, 0, p, "ARAP weight after footprint updates");
+  }
+  {
+    FitParameters p;
     p.maxIterations = 0;
     expectError(tube.frames, tube.medial, 0, p, "max iterations");
   }
@@ -411,7 +416,8 @@ TEST(Fit, AVeryLargeArapWeightMovesEachPrimitiveRigidly)
   const Tube tube = bendingTube(6);
   const auto edgeStretch = [&](double weight) {
     FitParameters p;
-    p.arapWeight = weight;
+    p.arapWeight = weight; // in every round
+    p.updateArapWeight = weight;
     p.maxIterations = 200;
     const SequenceResult r = fitSequence(framesInMemory(tube.frames), tube.medial, 0, p);
     double worst = 0.0;

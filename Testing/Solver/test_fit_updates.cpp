@@ -6,6 +6,7 @@
 #include "dmat/EnvelopeQuery.h"
 #include "dmat/FrameFitter.h"
 #include "dmat/MaFile.h"
+#include "dmat/MedialAxisTransform.h"
 #include "dmat/ObjFile.h"
 #include "dmat/ReconstructionError.h"
 #include "dmat/SequenceFitter.h"
@@ -307,4 +308,43 @@ TEST(FootprintUpdates, CatPosesFarApartFitCloseToQmatPerPose)
   }
   EXPECT_LT(sequenceMean(full), 2.5e-3);
   EXPECT_LT(sequenceMean(full), sequenceMean(stage1));
+}
+
+// The weaker ARAP prior once a frame's footprints are its own
+// (updateArapWeight) against one w for every round: on the cat from its
+// compact pose 0, with its own 200-sphere medial mesh (measured: sequence
+// mean 2.08e-3 against 2.90e-3 of the diagonal; the goal is 2.5e-3),
+// with no stage 2 dropped and no sphere outside its frame, where the weaker
+// prior alone let spheres the data hardly holds drift out (the fit falls back
+// to the strong prior, or to the carried reference mesh, there).
+TEST(FootprintUpdates, TheWeakerPriorAfterUpdatesFitsTheCatsFarPosesCloserWithNoDrop)
+{
+  DMAT_REQUIRE_SHARED_DATA();
+  std::vector<TriangleSurface> frames;
+  for (int k = 1; k <= 9; ++k)
+  {
+    frames.push_back(
+      readObjFile(dmat_test::sharedDataPath("cat-poses/cat-0" + std::to_string(k) + ".obj")));
+  }
+  MedialAxisParameters mat;
+  mat.targetSpheres = 200;
+  const MedialMesh reference = medialAxisTransform(frames[0], mat).mesh;
+  const FitParameters defaults;
+  FitParameters oneWeight;
+  oneWeight.updateArapWeight = oneWeight.arapWeight;
+  const SequenceResult weaker = fitSequence(framesInMemory(frames), reference, 0, defaults);
+  const SequenceResult one = fitSequence(framesInMemory(frames), reference, 0, oneWeight);
+  for (const FrameResult& f : weaker.frames)
+  {
+    EXPECT_FALSE(f.stage2Rejected) << "pose " << f.frame;
+    std::vector<double> bounds = reference.radii;
+    for (double& r : bounds)
+    {
+      r *= defaults.minRadiusRatio;
+    }
+    EXPECT_EQ(spheresOutsideFrame(frames[f.frame].vertices, f.centers, f.radii, bounds),
+      std::vector<int>()) << "pose " << f.frame;
+  }
+  EXPECT_LT(sequenceMean(weaker), 2.5e-3);
+  EXPECT_LT(sequenceMean(weaker), 0.8 * sequenceMean(one));
 }

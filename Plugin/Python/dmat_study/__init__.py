@@ -30,7 +30,8 @@ Usage (pvpython, with the plugin found through PV_PLUGIN_PATH or next to the
 study in the build or install tree):
 
   pvpython dmat_study.py INPUT... [--reference-frames 0 18 | all] [--spheres N]
-      [--medial REF.ma] [--arap-weight W] [--max-iterations N] [--tolerance T]
+      [--medial REF.ma] [--arap-weight W] [--update-arap-weight W]
+      [--max-iterations N] [--tolerance T]
       [--no-radii] [--correspondence squared|signed] [--out out/study]
       [--heatmap-frames F...] [--heatmap-references R...] [--no-heatmaps]
       [--color-max FRACTION] [--jobs N] [--install-macro]

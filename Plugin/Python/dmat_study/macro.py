@@ -45,6 +45,7 @@ def options_of_fit(fit, options):
     Returns the reference medial mesh proxy or None."""
     options.spheres = fit.NumberOfSpheres
     options.arap_weight = fit.ARAPWeight
+    options.update_arap_weight = fit.ARAPWeightAfterUpdates
     options.max_iterations = fit.MaxIterations
     options.tolerance = fit.ConvergenceTolerance
     options.optimize_radii = bool(fit.OptimizeRadii)

@@ -1,8 +1,8 @@
 """The study's settings: the command line, the Options object (also made by
 the macro), and their checks. The fit's own parameters (--spheres,
---arap-weight, --max-iterations, --tolerance) take their defaults and ranges
-from the DeformableMedialMesh proxy (its server-manager XML), not from here: a
-value not given is the filter's default."""
+--arap-weight, --update-arap-weight, --max-iterations, --tolerance) take their
+defaults and ranges from the DeformableMedialMesh proxy (its server-manager
+XML), not from here: a value not given is the filter's default."""
 
 import argparse
 import math
@@ -21,6 +21,7 @@ CORRESPONDENCES = ("squared", "signed")  # CorrespondenceRule 0 and 1, as dmat-f
 FIT_PARAMETERS = (
     ("spheres", "--spheres", "NumberOfSpheres"),
     ("arap_weight", "--arap-weight", "ARAPWeight"),
+    ("update_arap_weight", "--update-arap-weight", "ARAPWeightAfterUpdates"),
     ("max_iterations", "--max-iterations", "MaxIterations"),
     ("tolerance", "--tolerance", "ConvergenceTolerance"),
 )
@@ -56,6 +57,8 @@ def build_parser():
                    help="the reference medial mesh (instead of building one); made on the one "
                    "reference frame given")
     p.add_argument("--arap-weight", type=float, help="the filter's ARAPWeight (default 0.1)")
+    p.add_argument("--update-arap-weight", type=float,
+                   help="the filter's ARAPWeightAfterUpdates, w after footprint updates (default 0.01)")
     p.add_argument("--max-iterations", type=int, help="the filter's MaxIterations (default 50)")
     p.add_argument("--tolerance", type=float,
                    help="the filter's ConvergenceTolerance (default 1e-6)")
@@ -121,6 +124,7 @@ class Options:
         self.spheres = None
         self.medial = None
         self.arap_weight = None
+        self.update_arap_weight = None
         self.max_iterations = None
         self.tolerance = None
         self.optimize_radii = True
@@ -143,6 +147,7 @@ class Options:
         return cls(inputs=list(a.inputs),
                    references=parse_frames(a.reference_frames, "--reference-frames", True),
                    spheres=a.spheres, medial=a.medial, arap_weight=a.arap_weight,
+                   update_arap_weight=a.update_arap_weight,
                    max_iterations=a.max_iterations, tolerance=a.tolerance,
                    optimize_radii=not a.no_radii, correspondence=a.correspondence, out=a.out,
                    heatmap_frames=parse_frames(a.heatmap_frames, "--heatmap-frames", False),
