@@ -31,8 +31,9 @@ namespace fs = std::filesystem;
 
 const char* const kUsage =
   "usage: dmat-fit (--frames F1.obj F2.obj ... | --frames-dir DIR) [--medial REF.ma | --spheres N]\n"
-  "                [--reference-frame K|auto] [--arap-weight W] [--max-iterations N]\n"
-  "                [--tolerance T] [--no-radii] [--correspondence squared|signed]\n"
+  "                [--reference-frame K|auto] [--arap-weight W] [--update-arap-weight W]\n"
+  "                [--max-iterations N] [--tolerance T] [--no-radii]\n"
+  "                [--correspondence squared|signed]\n"
   "                [--out DIR] [--threads N] [--quiet]\n"
   "Fits the reference medial mesh REF.ma (Q-MAT .ma, made on frame K) to every frame;\n"
   "without --medial, the medial axis transform of frame K with N spheres (default 200).\n"
