@@ -46,12 +46,12 @@ struct FitParameters
   /// data term says where each vertex's footprint is, and a weaker prior
   /// lets the primitives bend and stretch with the surface. 0.01 against one
   /// w of 0.1 (200 spheres, reference frame 0, sequence mean): horse-gallop
-  /// 1.101e-3 (1.160e-3), cat-poses 2.082e-3 (2.664e-3), Data/creature,
-  /// Data/creature-curl and Data/bending-tube 4.40e-5 (6.41e-5) all lower, and
+  /// 1.110e-3 (1.160e-3), cat-poses 2.183e-3 (2.896e-3), Data/creature,
+  /// Data/creature-curl and Data/bending-tube 3.71e-5 (6.41e-5) all lower, and
   /// so is the mean of the per-frame max; one w of 0.01 in every round
-  /// doubles the tube's error (1.16e-4), and 0.003 after updates does too
-  /// (README "Filters and properties"). FrameFitter falls back to arapWeight
-  /// where the weaker prior lets a sphere leave the frame.
+  /// doubles the tube's error (1.16e-4), 0.003 after updates multiplies it by
+  /// 11 (README "Filters and properties"). FrameFitter falls back to
+  /// arapWeight where the weaker prior lets a sphere leave the frame.
   double updateArapWeight = 0.01;
   /// Levenberg-Marquardt damping lambda of the stage-2 solves
   /// (CenterRadiusSolver::solve) with footprint updates: steps along

@@ -270,7 +270,14 @@ Candidate simplifyAndRefine(const TriangleSurface& surface, const MedialMesh& in
     // pulls the envelope onto it. Kept only when it lowers the mean error.
     // A fit that fails (a singular system on a degenerate mesh) leaves the
     // simplified mesh as it is; cancelling still cancels.
-    const FitParameters fit;
+    // One ARAP weight in every round, as before the fit's weaker prior after
+    // footprint updates (FitParameters::updateArapWeight): with it this
+    // refinement lowered the per-frame medial meshes' mean error by 2-6 % on
+    // horse-gallop, cat-poses, Data/creature and Data/creature-curl but raised
+    // the 626-vertex tube's 2.7-fold (1.40e-5 against 5.25e-6, 200 spheres),
+    // so the transform keeps its measured behaviour.
+    FitParameters fit;
+    fit.updateArapWeight = fit.arapWeight;
     FrameFit refined;
     bool fitted = false;
     try

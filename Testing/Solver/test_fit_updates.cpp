@@ -313,10 +313,14 @@ TEST(FootprintUpdates, CatPosesFarApartFitCloseToQmatPerPose)
 // The weaker ARAP prior once a frame's footprints are its own
 // (updateArapWeight) against one w for every round: on the cat from its
 // compact pose 0, with its own 200-sphere medial mesh (measured: sequence
-// mean 2.08e-3 against 2.66e-3 of the diagonal; the goal is 2.5e-3),
-// with no stage 2 dropped and no sphere outside its frame, where the weaker
-// prior alone let spheres the data hardly holds drift out (the fit falls back
-// to the strong prior, or to the carried reference mesh, there).
+// mean 2.18e-3 against 2.90e-3 of the diagonal; the goal is 2.5e-3).
+// Weaker still (0.003, 0.02) it lets spheres the data hardly holds drift out
+// of the frame or stage 2 run away: those frames are fitted again with the
+// strong prior, or from the carried reference mesh when stage 2 ran away from
+// the neighbour's fit, so that no frame drops stage 2 and no sphere is left
+// outside its frame at any of these weights. (With one w = 0.1 no frame drops
+// stage 2 either, but two spheres of pose 4 end outside it, in a round that
+// keeps stage 1: that fit is not checked for it.)
 TEST(FootprintUpdates, TheWeakerPriorAfterUpdatesFitsTheCatsFarPosesCloserWithNoDrop)
 {
   DMAT_REQUIRE_SHARED_DATA();
@@ -329,22 +333,36 @@ TEST(FootprintUpdates, TheWeakerPriorAfterUpdatesFitsTheCatsFarPosesCloserWithNo
   MedialAxisParameters mat;
   mat.targetSpheres = 200;
   const MedialMesh reference = medialAxisTransform(frames[0], mat).mesh;
-  const FitParameters defaults;
-  FitParameters oneWeight;
-  oneWeight.updateArapWeight = oneWeight.arapWeight;
-  const SequenceResult weaker = fitSequence(framesInMemory(frames), reference, 0, defaults);
-  const SequenceResult one = fitSequence(framesInMemory(frames), reference, 0, oneWeight);
-  for (const FrameResult& f : weaker.frames)
+  std::vector<double> bounds = reference.radii;
+  for (double& r : bounds)
   {
-    EXPECT_FALSE(f.stage2Rejected) << "pose " << f.frame;
-    std::vector<double> bounds = reference.radii;
-    for (double& r : bounds)
-    {
-      r *= defaults.minRadiusRatio;
-    }
-    EXPECT_EQ(spheresOutsideFrame(frames[f.frame].vertices, f.centers, f.radii, bounds),
-      std::vector<int>()) << "pose " << f.frame;
+    r *= FitParameters{}.minRadiusRatio;
   }
-  EXPECT_LT(sequenceMean(weaker), 2.5e-3);
-  EXPECT_LT(sequenceMean(weaker), 0.9 * sequenceMean(one));
+  int strongRefits = 0, restarts = 0;
+  const auto fitWith = [&](double updateWeight) {
+    FitParameters p;
+    p.updateArapWeight = updateWeight;
+    const SequenceResult r = fitSequence(framesInMemory(frames), reference, 0, p);
+    for (const FrameResult& f : r.frames)
+    {
+      EXPECT_FALSE(f.stage2Rejected) << "w " << updateWeight << ", pose " << f.frame;
+      if (updateWeight < p.arapWeight)
+      {
+        EXPECT_EQ(spheresOutsideFrame(frames[f.frame].vertices, f.centers, f.radii, bounds),
+          std::vector<int>()) << "w " << updateWeight << ", pose " << f.frame;
+      }
+      strongRefits += f.strongPriorRefit;
+      restarts += f.neighbourStartDropped;
+    }
+    return sequenceMean(r);
+  };
+  const double weaker = fitWith(FitParameters{}.updateArapWeight);
+  const double one = fitWith(FitParameters{}.arapWeight);
+  EXPECT_LT(weaker, 2.5e-3);
+  EXPECT_LT(weaker, 0.9 * one);
+  fitWith(0.003);
+  fitWith(0.02);
+  // Both safeguards were needed at some weight (measured: 3 and 3).
+  EXPECT_GT(strongRefits, 0);
+  EXPECT_GT(restarts, 0);
 }
