@@ -347,8 +347,8 @@ FrameFit FrameFitter::fitFrom(const std::vector<Vec3>& vertices,
   // The weaker prior of the frame's own footprints can let a sphere that the
   // data hardly holds (its vertices' coordinates on it near 0) drift out of
   // the frame, in stage 1 or in a stage 2 past its damping retries
-  // (measured: the cat, poses 4 and 6 from pose 0, and poses 3, 4 and 7 with
-  // Q-MAT's mesh of pose 1). Such a frame is fitted again with the
+  // (measured: the cat with Q-MAT's mesh of pose 1, poses 3, 4 and 7 dropped
+  // stage 2 without this refit). Such a frame is fitted again with the
   // reference frame's w throughout, whose fit is kept.
   if (!fit.stage2Rejected &&
     spheresOutsideFrame(vertices, fit.centers, fit.radii, radiusBounds_).empty())

@@ -240,8 +240,9 @@ FrameFit SequenceFit::fitFromNeighbour(int k, const std::vector<Vec3>& vertices,
   {
     // Stage 2 ran away from the neighbour's fit even after its retries (the
     // neighbour's spheres can carry a drift the frame cannot hold; measured:
-    // the cat from pose 0, pose 6): the frame is fitted from the reference
-    // mesh carried to it as well, and that fit kept if its stage 2 holds.
+    // the cat from pose 0 with updateArapWeight 0.003 or 0.02): the frame is
+    // fitted from the reference mesh carried to it as well, and that fit kept
+    // if its stage 2 holds.
     if (transferred.empty())
     {
       transferred = transferredCenters(
