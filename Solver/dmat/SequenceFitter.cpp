@@ -227,35 +227,49 @@ FrameFit SequenceFit::fitFromNeighbour(int k, const std::vector<Vec3>& vertices,
       : FrameStart::Neighbour;
   }
   taken = start;
-  if (start == FrameStart::Transferred)
-  {
-    return fitter_->fit(vertices, transferred, reference_.radii, cancelled);
-  }
   if (!updates)
   {
     return fitter_->fit(vertices, carried, near.radii, cancelled);
   }
-  FrameFit fit = fitter_->fit(vertices, carried, near.radii, nearFootprints, cancelled);
-  if (fit.stage2Rejected)
-  {
-    // Stage 2 ran away from the neighbour's fit even after its retries (the
-    // neighbour's spheres can carry a drift the frame cannot hold; measured:
-    // the cat from pose 0 with updateArapWeight 0.003 or 0.02): the frame is
-    // fitted from the reference mesh carried to it as well, and that fit kept
-    // if its stage 2 holds.
-    if (transferred.empty())
+  const auto fitFrom = [&](FrameStart from) {
+    if (from == FrameStart::Transferred)
     {
-      transferred = transferredCenters(
-        primitives, correspondences_, referenceVertices_, vertices, reference_.centers);
+      if (transferred.empty())
+      {
+        transferred = transferredCenters(
+          primitives, correspondences_, referenceVertices_, vertices, reference_.centers);
+      }
+      return fitter_->fit(vertices, transferred, reference_.radii, cancelled);
     }
-    FrameFit other = fitter_->fit(vertices, transferred, reference_.radii, cancelled);
-    if (!other.stage2Rejected)
+    if (carried.empty())
     {
-      taken = FrameStart::Transferred;
-      out.neighbourStartDropped = true;
-      other.stage1Iterations += fit.stage1Iterations;
-      other.stage2Iterations += fit.stage2Iterations;
-      return other;
+      carried = transferredCenters(primitives, nearFootprints, nearVertices, vertices, near.centers);
+    }
+    return fitter_->fit(vertices, carried, near.radii, nearFootprints, cancelled);
+  };
+  const auto clean = [&](const FrameFit& f) {
+    return !f.stage2Rejected &&
+      spheresOutsideFrame(vertices, f.centers, f.radii, fitter_->radiusBounds()).empty();
+  };
+  FrameFit fit = fitFrom(start);
+  if (!clean(fit))
+  {
+    // Stage 2 ran away even after its retries, or a sphere ended outside the
+    // frame (a start can carry a drift the frame cannot hold; measured: the
+    // cat from pose 0, pose 4 from the carried reference mesh with one ARAP
+    // weight, and poses from the neighbour's fit with updateArapWeight 0.003
+    // or 0.02): the frame is fitted from the other start as well, and that
+    // fit kept if it is clean.
+    const FrameStart other =
+      start == FrameStart::Transferred ? FrameStart::Neighbour : FrameStart::Transferred;
+    FrameFit second = fitFrom(other);
+    if (clean(second))
+    {
+      taken = other;
+      out.otherStartTaken = true;
+      second.stage1Iterations += fit.stage1Iterations;
+      second.stage2Iterations += fit.stage2Iterations;
+      return second;
     }
   }
   return fit;

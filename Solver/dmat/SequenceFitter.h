@@ -50,9 +50,10 @@ struct FrameResult
   bool stage2Rejected = false; ///< stage 2 ran away and the frame kept stage 1 (FrameFit)
   /// FrameFit::strongPriorRefit: fitted again with arapWeight throughout.
   bool strongPriorRefit = false;
-  /// Stage 2 ran away from the neighbour's fit, and the frame was fitted
-  /// again from the reference mesh carried to it (start Transferred).
-  bool neighbourStartDropped = false;
+  /// The fit from the start chosen dropped stage 2 or left a sphere outside
+  /// the frame (envelopeRanAway), and the frame's fit is the one from the
+  /// other start (the neighbour's fit or the carried reference mesh).
+  bool otherStartTaken = false;
   int rounds = 0;     ///< FrameFit::rounds
   int keptRound = 0;  ///< FrameFit::keptRound
   /// The start taken (FrameStart::Neighbour or ::Transferred; the reference

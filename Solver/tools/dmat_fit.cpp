@@ -488,7 +488,7 @@ void printReport(const Options& o, int frameCount, const dmat::RefinedSequence& 
   for (const dmat::FrameResult& f : result.frames)
   {
     strong += f.strongPriorRefit;
-    restarted += f.neighbourStartDropped;
+    restarted += f.otherStartTaken;
     std::printf("%6d %12.4e %12.4e %12.4e %6d %6d %14.6e %6d %8s %3d/%-2d %11s\n", f.frame,
       f.errors.mean, f.errors.rms, f.errors.max, f.stage1Iterations, f.stage2Iterations,
       f.energy, f.radiiAtBound, f.stage2Rejected ? "dropped" : "kept", f.keptRound + 1,
@@ -507,8 +507,8 @@ void printReport(const Options& o, int frameCount, const dmat::RefinedSequence& 
   }
   if (restarted > 0)
   {
-    std::printf("%d frames fitted again from the carried reference mesh (stage 2 ran away "
-                "from the neighbour's fit)\n",
+    std::printf("%d frames fitted again from their other start (the neighbour's fit or the "
+                "carried reference mesh: stage 2 ran away or a sphere left the frame)\n",
       restarted);
   }
   if (o.target.any())

@@ -316,11 +316,12 @@ TEST(FootprintUpdates, CatPosesFarApartFitCloseToQmatPerPose)
 // mean 2.18e-3 against 2.90e-3 of the diagonal; the goal is 2.5e-3).
 // Weaker still (0.003, 0.02) it lets spheres the data hardly holds drift out
 // of the frame or stage 2 run away: those frames are fitted again with the
-// strong prior, or from the carried reference mesh when stage 2 ran away from
-// the neighbour's fit, so that no frame drops stage 2 and no sphere is left
-// outside its frame at any of these weights. (With one w = 0.1 no frame drops
-// stage 2 either, but two spheres of pose 4 end outside it, in a round that
-// keeps stage 1: that fit is not checked for it.)
+// strong prior, or from their other start (the neighbour's fit or the
+// carried reference mesh) when the fit is still not clean, so that no frame
+// drops stage 2 and no sphere is left outside its frame at any of these
+// weights, nor with one w = 0.1 (where two spheres of pose 4 ended outside
+// it, from the carried reference mesh, before such a frame was fitted from
+// its other start too).
 TEST(FootprintUpdates, TheWeakerPriorAfterUpdatesFitsTheCatsFarPosesCloserWithNoDrop)
 {
   DMAT_REQUIRE_SHARED_DATA();
@@ -346,13 +347,10 @@ TEST(FootprintUpdates, TheWeakerPriorAfterUpdatesFitsTheCatsFarPosesCloserWithNo
     for (const FrameResult& f : r.frames)
     {
       EXPECT_FALSE(f.stage2Rejected) << "w " << updateWeight << ", pose " << f.frame;
-      if (updateWeight < p.arapWeight)
-      {
-        EXPECT_EQ(spheresOutsideFrame(frames[f.frame].vertices, f.centers, f.radii, bounds),
-          std::vector<int>()) << "w " << updateWeight << ", pose " << f.frame;
-      }
+      EXPECT_EQ(spheresOutsideFrame(frames[f.frame].vertices, f.centers, f.radii, bounds),
+        std::vector<int>()) << "w " << updateWeight << ", pose " << f.frame;
       strongRefits += f.strongPriorRefit;
-      restarts += f.neighbourStartDropped;
+      restarts += f.otherStartTaken;
     }
     return sequenceMean(r);
   };
