@@ -154,7 +154,7 @@ private:
   template <typename T>
   std::vector<T> onFrameVertices(const std::vector<T>& fitted, const T& unreferenced) const;
   /// The fit of frame k from its neighbour's side; `out` gets the start
-  /// taken and whether the neighbour's start was given up.
+  /// taken and whether it is the other start (otherStartTaken).
   FrameFit fitFromNeighbour(int k, const std::vector<Vec3>& vertices,
     const std::function<bool()>& cancelled, FrameResult& out);
   const FrameResult& record(int k, const std::vector<Vec3>& vertices, FrameFit fit, FrameResult out);
