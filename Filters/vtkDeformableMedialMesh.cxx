@@ -834,8 +834,9 @@ vtkDeformableMedialMesh::PassOutcome vtkDeformableMedialMesh::StoppedPass(
 
 dmat::FitParameters vtkDeformableMedialMesh::SolverParameters() const
 {
-  return dmat_vtk::fitParameters({this->ARAPWeight, this->ARAPWeightAfterUpdates, this->MaxIterations,
-    this->ConvergenceTolerance, this->OptimizeRadii, this->CorrespondenceRule});
+  return dmat_vtk::fitParameters({this->ARAPWeight, this->ARAPWeightAfterUpdates,
+    this->MaxIterations, this->ConvergenceTolerance, this->OptimizeRadii,
+    this->CorrespondenceRule});
 }
 
 void vtkDeformableMedialMesh::WarnOfUnreferencedPoints(int unreferenced, std::size_t points)

@@ -358,7 +358,8 @@ void vtkReferenceFrameSweep::Sweep(vtkInformationVector* outputVector)
   }
   // Checked with the other properties in RequestInformation.
   const dmat::FitParameters parameters = dmat_vtk::fitParameters({this->ARAPWeight,
-    this->ARAPWeightAfterUpdates, this->MaxIterations, this->ConvergenceTolerance, this->OptimizeRadii, this->CorrespondenceRule});
+    this->ARAPWeightAfterUpdates, this->MaxIterations, this->ConvergenceTolerance,
+    this->OptimizeRadii, this->CorrespondenceRule});
   dmat::MedialAxisParameters mat;
   mat.targetSpheres = this->NumberOfSpheres;
   // This rank's jobs: every K-th of the list, from its own index.
