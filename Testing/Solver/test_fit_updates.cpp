@@ -72,6 +72,18 @@ std::vector<TriangleSurface> readFrames(const std::string& folder, const std::st
   return frames;
 }
 
+/// The 9 poses of ../shared/data/cat-poses (cat-01.obj ... cat-09.obj).
+std::vector<TriangleSurface> catPoses()
+{
+  std::vector<TriangleSurface> frames;
+  for (int k = 1; k <= 9; ++k)
+  {
+    frames.push_back(
+      readObjFile(dmat_test::sharedDataPath("cat-poses/cat-0" + std::to_string(k) + ".obj")));
+  }
+  return frames;
+}
+
 double sequenceMean(const SequenceResult& r)
 {
   double sum = 0.0;
@@ -289,12 +301,7 @@ TEST(FootprintUpdates, CatPosesFarApartFitCloseToQmatPerPose)
   // updates, transferred starts and the damped stage 2: 2.3e-3 (Q-MAT run on
   // every pose independently: 2.87e-3), no drop, and below stage 1 alone.
   DMAT_REQUIRE_SHARED_DATA();
-  std::vector<TriangleSurface> frames;
-  for (int k = 1; k <= 9; ++k)
-  {
-    frames.push_back(
-      readObjFile(dmat_test::sharedDataPath("cat-poses/cat-0" + std::to_string(k) + ".obj")));
-  }
+  const std::vector<TriangleSurface> frames = catPoses();
   const MedialMesh reference =
     readMaFile(dmat_test::sharedDataPath("medial/cat-poses_qmat_n200/cat-01.ma"));
   const SequenceResult full = fitSequence(framesInMemory(frames), reference, 0, FitParameters{});
@@ -325,12 +332,7 @@ TEST(FootprintUpdates, CatPosesFarApartFitCloseToQmatPerPose)
 TEST(FootprintUpdates, TheWeakerPriorAfterUpdatesFitsTheCatsFarPosesCloserWithNoDrop)
 {
   DMAT_REQUIRE_SHARED_DATA();
-  std::vector<TriangleSurface> frames;
-  for (int k = 1; k <= 9; ++k)
-  {
-    frames.push_back(
-      readObjFile(dmat_test::sharedDataPath("cat-poses/cat-0" + std::to_string(k) + ".obj")));
-  }
+  const std::vector<TriangleSurface> frames = catPoses();
   MedialAxisParameters mat;
   mat.targetSpheres = 200;
   const MedialMesh reference = medialAxisTransform(frames[0], mat).mesh;
