@@ -350,8 +350,7 @@ FrameFit FrameFitter::fitFrom(const std::vector<Vec3>& vertices,
   // (measured: the cat with Q-MAT's mesh of pose 1, poses 3, 4 and 7 dropped
   // stage 2 without this refit). Such a frame is fitted again with the
   // reference frame's w throughout, whose fit is kept.
-  if (!fit.stage2Rejected &&
-    spheresOutsideFrame(vertices, fit.centers, fit.radii, radiusBounds_).empty())
+  if (isClean(vertices, fit))
   {
     return fit;
   }
@@ -361,6 +360,12 @@ FrameFit FrameFitter::fitFrom(const std::vector<Vec3>& vertices,
   strong.stage1Iterations += fit.stage1Iterations;
   strong.stage2Iterations += fit.stage2Iterations;
   return strong;
+}
+
+bool FrameFitter::isClean(const std::vector<Vec3>& vertices, const FrameFit& fit) const
+{
+  return !fit.stage2Rejected &&
+    spheresOutsideFrame(vertices, fit.centers, fit.radii, radiusBounds_).empty();
 }
 
 FrameFit FrameFitter::fitWithUpdateWeight(const std::vector<Vec3>& vertices,

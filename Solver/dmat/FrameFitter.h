@@ -103,6 +103,9 @@ public:
   const FitParameters& parameters() const { return parameters_; }
   /// The positivity bound of each radius.
   const std::vector<double>& radiusBounds() const { return radiusBounds_; }
+  /// `fit` kept its stage 2 and no sphere of it left the frame
+  /// (spheresOutsideFrame with these bounds).
+  bool isClean(const std::vector<Vec3>& vertices, const FrameFit& fit) const;
 
 private:
   struct Solvers;

@@ -247,12 +247,8 @@ FrameFit SequenceFit::fitFromNeighbour(int k, const std::vector<Vec3>& vertices,
     }
     return fitter_->fit(vertices, carried, near.radii, nearFootprints, cancelled);
   };
-  const auto clean = [&](const FrameFit& f) {
-    return !f.stage2Rejected &&
-      spheresOutsideFrame(vertices, f.centers, f.radii, fitter_->radiusBounds()).empty();
-  };
   FrameFit fit = fitFrom(start);
-  if (!clean(fit))
+  if (!fitter_->isClean(vertices, fit))
   {
     // Stage 2 ran away even after its retries, or a sphere ended outside the
     // frame (a start can carry a drift the frame cannot hold; measured: the
@@ -263,7 +259,7 @@ FrameFit SequenceFit::fitFromNeighbour(int k, const std::vector<Vec3>& vertices,
     const FrameStart other =
       start == FrameStart::Transferred ? FrameStart::Neighbour : FrameStart::Transferred;
     FrameFit second = fitFrom(other);
-    if (clean(second))
+    if (fitter_->isClean(vertices, second))
     {
       taken = other;
       out.otherStartTaken = true;
