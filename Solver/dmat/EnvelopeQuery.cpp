@@ -78,6 +78,7 @@ EnvelopeQuery::EnvelopeQuery(const std::vector<Vec3>& centers, const std::vector
   primHi_.resize(count);
   primMaxRadius_.resize(count);
   primAxis_.resize(count);
+  shapes_.reserve(count);
   std::vector<Vec3> boxCentres(count);
   double extent = 0.0;
   for (int j = 0; j < count; ++j)

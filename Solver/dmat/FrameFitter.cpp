@@ -101,15 +101,27 @@ ArapModel FrameFitter::buildUpdateModel(std::vector<Primitive> primitives,
 }
 
 double sampledEnvelopeError(const std::vector<Vec3>& vertices, const std::vector<Vec3>& centers,
-  const std::vector<double>& radii, const std::vector<Primitive>& primitives)
+  const std::vector<double>& radii, const std::vector<Primitive>& primitives,
+  const std::vector<int>& hints)
 {
+  if (!hints.empty() && hints.size() != vertices.size())
+  {
+    throw std::invalid_argument("sampledEnvelopeError: one hint per vertex expected");
+  }
   const std::size_t step = std::max<std::size_t>(1, vertices.size() / kErrorSampleSize);
   std::vector<Vec3> sample;
+  std::vector<int> sampleHints;
   for (std::size_t i = 0; i < vertices.size(); i += step)
   {
     sample.push_back(vertices[i]);
+    if (!hints.empty())
+    {
+      sampleHints.push_back(hints[i]);
+    }
   }
-  const std::vector<double> d = envelopeDistances(sample, centers, radii, primitives);
+  // Without a hint a query starts from no candidate and prunes little:
+  // measured, these samples took a third of the horse's query time.
+  const std::vector<double> d = envelopeDistances(sample, centers, radii, primitives, sampleHints);
   double sum = 0.0;
   for (double x : d)
   {
@@ -464,7 +476,7 @@ FrameFit FrameFitter::fitWithUpdateWeight(const std::vector<Vec3>& vertices,
     {
       const bool appendixFit = rounds == 1;
       const double before = appendixFit || round == 0
-        ? sampledEnvelopeError(vertices, state.centers, state.radii, primitives)
+        ? sampledEnvelopeError(vertices, state.centers, state.radii, primitives, hints)
         : bestFootprints.mean;
       footprints = runRadiiStage(*model, moments, vertices, maxIterations, appendixFit,
         round == 0, before, hints, state, checkCancel);
@@ -577,7 +589,7 @@ FrameFitter::Footprints FrameFitter::runRadiiStage(const ArapModel& model,
     bool ranAway = envelopeRanAway(vertices, state.centers, state.radii, radiusBounds_);
     if (!ranAway && (appendixFit || firstRound))
     {
-      ranAway = sampledEnvelopeError(vertices, state.centers, state.radii, primitives) >
+      ranAway = sampledEnvelopeError(vertices, state.centers, state.radii, primitives, hints) >
         kRunAwayErrorRatio * before;
     }
     Footprints footprints;

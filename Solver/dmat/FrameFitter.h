@@ -59,9 +59,12 @@ struct FrameFit
 };
 
 /// The mean distance to the envelope of every k-th vertex (at most 1000 of
-/// them): a cheap check that a stage did not make the fit worse.
+/// them): a cheap check that a stage did not make the fit worse. `hints`
+/// (empty, or a primitive per vertex likely to be near it, e.g. its
+/// footprint's) only speed the queries up.
 double sampledEnvelopeError(const std::vector<Vec3>& vertices, const std::vector<Vec3>& centers,
-  const std::vector<double>& radii, const std::vector<Primitive>& primitives);
+  const std::vector<double>& radii, const std::vector<Primitive>& primitives,
+  const std::vector<int>& hints = {});
 
 /// True when a sphere (centre +- radius, per axis) leaves the vertices'
 /// bounding box grown by a tenth of its diagonal on every side: no medial

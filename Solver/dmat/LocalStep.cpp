@@ -95,6 +95,8 @@ void localStep(const ArapModel& model, const FrameMoments& moments,
   motions.rotations.resize(primitiveCount, Mat3::Identity());
   motions.translations.resize(primitiveCount, Vec3::Zero());
   const double w = model.arapWeight;
+  // Each primitive's motion is its own minimisation (Eq. (15)).
+#pragma omp parallel for schedule(dynamic, 16)
   for (int j = 0; j < primitiveCount; ++j)
   {
     const Primitive& p = model.primitives[j];

@@ -221,8 +221,13 @@ FrameFit SequenceFit::fitFromNeighbour(int k, const std::vector<Vec3>& vertices,
   }
   if (start == FrameStart::Better)
   {
-    start = sampledEnvelopeError(vertices, transferred, reference_.radii, primitives) <
-        sampledEnvelopeError(vertices, carried, near.radii, primitives)
+    std::vector<int> nearHints(nearFootprints.size());
+    for (std::size_t i = 0; i < nearHints.size(); ++i)
+    {
+      nearHints[i] = nearFootprints[i].primitive;
+    }
+    start = sampledEnvelopeError(vertices, transferred, reference_.radii, primitives, hints_) <
+        sampledEnvelopeError(vertices, carried, near.radii, primitives, nearHints)
       ? FrameStart::Transferred
       : FrameStart::Neighbour;
   }
