@@ -20,6 +20,9 @@ constexpr std::size_t kErrorSampleSize = 1000;
 constexpr double kBoxMargin = 0.1;
 /// A stage 2 that raises the error to this multiple of the round's start ran away.
 constexpr double kRunAwayErrorRatio = 1.5;
+/// ... and above this fraction of the frame's diagonal: below it the errors
+/// are rounding (an exact fit, e.g. a capsule: 4e-17 after 2e-17 is no run-away).
+constexpr double kRunAwayErrorFloor = 1e-12;
 /// Retries of a run-away stage 2, each with kDampingGrowth times the damping
 /// (at least kRetryDamping), before it is dropped.
 constexpr int kStage2Retries = 3;
@@ -371,6 +374,7 @@ FrameFit FrameFitter::fitFrom(const std::vector<Vec3>& vertices,
   strong.strongPriorRefit = true;
   strong.stage1Iterations += fit.stage1Iterations;
   strong.stage2Iterations += fit.stage2Iterations;
+  strong.dampingRetries += fit.dampingRetries;
   return strong;
 }
 
@@ -581,6 +585,10 @@ FrameFitter::Footprints FrameFitter::runRadiiStage(const ArapModel& model,
   const FrameFit stage1 = state;
   // The appendix's fit (no footprint updates) takes the undamped step.
   double damping = appendixFit ? 0.0 : parameters_.radiusDamping;
+  const double floor = kRunAwayErrorFloor * boundingBoxDiagonal(vertices);
+  const auto raised = [&](double error) {
+    return error > kRunAwayErrorRatio * before && error > floor;
+  };
   for (int attempt = 0;; ++attempt)
   {
     state.stage2Iterations +=
@@ -589,27 +597,28 @@ FrameFitter::Footprints FrameFitter::runRadiiStage(const ArapModel& model,
     bool ranAway = envelopeRanAway(vertices, state.centers, state.radii, radiusBounds_);
     if (!ranAway && (appendixFit || firstRound))
     {
-      ranAway = sampledEnvelopeError(vertices, state.centers, state.radii, primitives, hints) >
-        kRunAwayErrorRatio * before;
+      ranAway = raised(sampledEnvelopeError(vertices, state.centers, state.radii, primitives, hints));
     }
     Footprints footprints;
     if (!ranAway)
     {
       footprints = measure(vertices, state, hints);
-      ranAway = !appendixFit && !firstRound && footprints.mean > kRunAwayErrorRatio * before;
+      ranAway = !appendixFit && !firstRound && raised(footprints.mean);
     }
     if (!ranAway)
     {
       return footprints;
     }
+    // Back to stage 1's result, keeping the counts of the work done.
     const int s1 = state.stage1Iterations, s2 = state.stage2Iterations;
-    const int bounded = state.boundedSteps;
+    const int bounded = state.boundedSteps, retries = state.dampingRetries;
     std::vector<double> history = std::move(state.energyHistory);
     std::vector<int> starts = std::move(state.stageStarts);
     state = stage1;
     state.stage1Iterations = s1;
     state.stage2Iterations = s2;
     state.boundedSteps = bounded;
+    state.dampingRetries = retries;
     state.energyHistory = std::move(history);
     state.stageStarts = std::move(starts);
     if (attempt == kStage2Retries)

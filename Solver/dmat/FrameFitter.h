@@ -50,7 +50,9 @@ struct FrameFit
   /// result; stage2Drops counts such rounds.
   bool stage2Rejected = false;
   int stage2Drops = 0;
-  /// Stage-2 runs that ran away and were repeated with more damping.
+  /// Stage-2 runs that ran away and were repeated with more damping (every
+  /// repetition, over every round, and over both fits of a strong-prior
+  /// refit, like the iteration counts).
   int dampingRetries = 0;
   /// The fit with updateArapWeight was not clean (its kept round dropped
   /// stage 2, or a sphere left the frame, see envelopeRanAway) and the frame

@@ -270,6 +270,7 @@ FrameFit SequenceFit::fitFromNeighbour(int k, const std::vector<Vec3>& vertices,
       out.otherStartTaken = true;
       second.stage1Iterations += fit.stage1Iterations;
       second.stage2Iterations += fit.stage2Iterations;
+      second.dampingRetries += fit.dampingRetries;
       return second;
     }
   }
@@ -383,6 +384,7 @@ const FrameResult& SequenceFit::record(
   out.strongPriorRefit = fit.strongPriorRefit;
   out.rounds = fit.rounds;
   out.keptRound = fit.keptRound;
+  out.dampingRetries = fit.dampingRetries;
   if (k == result_.referenceFrame)
   {
     referenceFitCorrespondences_ = fit.correspondences;

@@ -56,6 +56,7 @@ struct FrameResult
   bool otherStartTaken = false;
   int rounds = 0;     ///< FrameFit::rounds
   int keptRound = 0;  ///< FrameFit::keptRound
+  int dampingRetries = 0; ///< FrameFit::dampingRetries (of both starts' fits when both ran)
   /// The start taken (FrameStart::Neighbour or ::Transferred; the reference
   /// frame starts from the reference medial mesh and reports Transferred;
   /// fitFrameFrom reports Given).

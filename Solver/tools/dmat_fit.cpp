@@ -420,7 +420,8 @@ void writeOutputs(const Options& o, const dmat::MedialMesh& reference,
   dmat::ensureWritableFolder(o.out);
   std::vector<dmat::PendingFile> pending;
   std::set<std::string> written;
-  std::string csv = "frame,mean,rms,max,iterations,energy,stage2_dropped\n";
+  std::string csv = "frame,mean,rms,max,iterations,energy,stage2_dropped,start,rounds,"
+                    "kept_round,strong_prior_refit,other_start,damping_retries\n";
   char line[256];
   for (const dmat::FrameResult& f : result.frames)
   {
@@ -428,8 +429,12 @@ void writeOutputs(const Options& o, const dmat::MedialMesh& reference,
     std::snprintf(name, sizeof(name), "frame_%04d.ma", f.frame);
     pending.emplace_back((dir / name).string(), dmat::maText(dmat::fittedMedialMesh(reference, f)));
     written.insert(name);
-    std::snprintf(line, sizeof(line), "%d,%.9g,%.9g,%.9g,%d,%.12g,%d\n", f.frame, f.errors.mean,
-      f.errors.rms, f.errors.max, f.iterations, f.energy, f.stage2Rejected ? 1 : 0);
+    // How the frame was fitted: its start, the footprint rounds run and the
+    // one kept (1-based, 0 for the start itself), and the safeguards taken.
+    std::snprintf(line, sizeof(line), "%d,%.9g,%.9g,%.9g,%d,%.12g,%d,%s,%d,%d,%d,%d,%d\n", f.frame,
+      f.errors.mean, f.errors.rms, f.errors.max, f.iterations, f.energy, f.stage2Rejected ? 1 : 0,
+      dmat::frameStartName(f.start), f.rounds, f.keptRound + 1, f.strongPriorRefit ? 1 : 0,
+      f.otherStartTaken ? 1 : 0, f.dampingRetries);
     csv += line;
   }
   dmat::PendingFile errors((dir / "errors.csv").string(), csv);
@@ -484,16 +489,23 @@ void printReport(const Options& o, int frameCount, const dmat::RefinedSequence& 
     result.unfittedReferenceErrors.max);
   std::printf("%6s %12s %12s %12s %6s %6s %14s %6s %8s %6s %11s\n", "frame", "mean", "rms",
     "max", "it1", "it2", "energy", "bound", "stage2", "rounds", "start");
-  int dropped = 0, strong = 0, restarted = 0;
+  int dropped = 0, strong = 0, restarted = 0, retries = 0, retried = 0;
   for (const dmat::FrameResult& f : result.frames)
   {
     strong += f.strongPriorRefit;
     restarted += f.otherStartTaken;
+    retries += f.dampingRetries;
+    retried += f.dampingRetries > 0;
     std::printf("%6d %12.4e %12.4e %12.4e %6d %6d %14.6e %6d %8s %3d/%-2d %11s\n", f.frame,
       f.errors.mean, f.errors.rms, f.errors.max, f.stage1Iterations, f.stage2Iterations,
       f.energy, f.radiiAtBound, f.stage2Rejected ? "dropped" : "kept", f.keptRound + 1,
       f.rounds, dmat::frameStartName(f.start));
     dropped += f.stage2Rejected;
+  }
+  if (retries > 0)
+  {
+    std::printf("stage 2 ran away and was repeated with more damping %d times on %d frames\n",
+      retries, retried);
   }
   if (dropped > 0)
   {

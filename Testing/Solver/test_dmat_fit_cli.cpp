@@ -95,14 +95,31 @@ TEST(DmatFitCli, WritesEveryFrameAndTheErrorTable)
   std::ifstream csv(dir + "/out/errors.csv");
   std::string header;
   std::getline(csv, header);
-  EXPECT_EQ(header, "frame,mean,rms,max,iterations,energy,stage2_dropped");
+  EXPECT_EQ(header, "frame,mean,rms,max,iterations,energy,stage2_dropped,start,rounds,"
+                    "kept_round,strong_prior_refit,other_start,damping_retries");
   int rows = 0;
   for (std::string line; std::getline(csv, line); ++rows)
   {
-    int frame, iterations;
+    int frame, iterations, dropped, rounds, kept, strong, other, retries;
     double mean, rms, max, energy;
-    ASSERT_EQ(std::sscanf(line.c_str(), "%d,%lf,%lf,%lf,%d,%lf", &frame, &mean, &rms, &max,
-                &iterations, &energy), 6) << line;
+    char start[16] = {};
+    ASSERT_EQ(std::sscanf(line.c_str(), "%d,%lf,%lf,%lf,%d,%lf,%d,%15[a-z],%d,%d,%d,%d,%d", &frame,
+                &mean, &rms, &max, &iterations, &energy, &dropped, start, &rounds, &kept, &strong,
+                &other, &retries), 13) << line;
+    // The reference frame (1) starts from the reference mesh, the others from
+    // a neighbour's fit or the carried reference mesh; the kept round is one
+    // of those run (0: the start itself); the capsule needs no safeguard.
+    EXPECT_EQ(std::string(start) == "transferred" || std::string(start) == "neighbour", true)
+      << line;
+    if (frame == 1)
+    {
+      EXPECT_EQ(std::string(start), "transferred");
+    }
+    EXPECT_GE(rounds, 1);
+    EXPECT_LE(rounds, 11);
+    EXPECT_GE(kept, 0);
+    EXPECT_LE(kept, rounds);
+    EXPECT_EQ(dropped + strong + other + retries, 0) << line;
     EXPECT_EQ(frame, rows);
     EXPECT_LE(mean, rms);
     EXPECT_LE(rms, max);

@@ -242,6 +242,58 @@ TEST(FootprintUpdates, EnergyNeverRisesWithinAStageAndTheBestRoundIsKept)
   }
 }
 
+// A stage 2 that runs away is run again with more damping, up to three
+// times (FrameFitter::runRadiiStage): every such run is one more stage in
+// the energy history, and dampingRetries counts each of them (it used to
+// count at most one a round: each retry restarted from stage 1's counts).
+// A weak prior after the updates (0.001) on the 626-vertex tube at 200
+// spheres makes stage 2 run away (measured with dmat-fit: 3 retries on
+// frames 1, 2, 6 and 8).
+TEST(FootprintUpdates, EveryDampingRetryIsCountedAndItsStageKeepsEnergyFalling)
+{
+  const std::string folder = std::string(DMAT_SOURCE_DIR) + "/Data/bending-tube";
+  const std::vector<TriangleSurface> frames = readFrames(folder, "tube_%02d.obj", 12);
+  MedialAxisParameters mat;
+  mat.targetSpheres = 200;
+  const MedialMesh reference = medialAxisTransform(frames[0], mat).mesh;
+  const std::vector<Primitive> primitives = medialPrimitives(reference);
+  FitParameters parameters;
+  parameters.updateArapWeight = 0.001;
+  FrameFitter fitter(reference, primitives,
+    computeCorrespondences(frames[0].vertices, reference, primitives, parameters.correspondenceRule),
+    parameters);
+  int retried = 0;
+  for (int k = 1; k < 12; ++k)
+  {
+    const std::vector<Vec3> start = transferredCenters(primitives,
+      fitter.model().correspondences, frames[0].vertices, frames[k].vertices, reference.centers);
+    const FrameFit fit = fitter.fit(frames[k].vertices, start, reference.radii);
+    if (fit.strongPriorRefit)
+    {
+      continue; // the counts add both fits' work; the history is the refit's
+    }
+    // Round 0 runs stage 1 only (its footprints are the reference frame's);
+    // every later round one stage 1 and one stage 2, plus one stage 2 a retry.
+    const int stages = fit.rounds + (fit.rounds - 1) + fit.dampingRetries;
+    EXPECT_EQ(static_cast<int>(fit.stageStarts.size()), stages) << "frame " << k;
+    retried += fit.dampingRetries > 1;
+    for (std::size_t s = 0; s < fit.stageStarts.size(); ++s)
+    {
+      const int begin = fit.stageStarts[s];
+      const int end = s + 1 < fit.stageStarts.size() ? fit.stageStarts[s + 1]
+                                                     : static_cast<int>(fit.energyHistory.size());
+      for (int i = begin + 1; i < end; ++i)
+      {
+        EXPECT_LE(fit.energyHistory[i], fit.energyHistory[i - 1] * (1.0 + 1e-12))
+          << "frame " << k << ", stage " << s << " step " << i;
+      }
+    }
+  }
+  // Some frame's stage 2 was repeated more than once, so the count above was
+  // put to the test (the old one gave 0 or 1 a round: 3 stages against 6).
+  EXPECT_GT(retried, 0);
+}
+
 TEST(FootprintUpdates, TheSequenceFitBeatsTheAppendixFitOnTheBendingTube)
 {
   const std::string folder = std::string(DMAT_SOURCE_DIR) + "/Data/bending-tube";
