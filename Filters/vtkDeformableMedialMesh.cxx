@@ -25,6 +25,7 @@
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
 #include <vtkIntArray.h>
+#include <vtkStringArray.h>
 #include <vtkObjectFactory.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
@@ -1112,6 +1113,16 @@ void vtkDeformableMedialMesh::FillFrameErrorsOutput(vtkTable* output) const
   auto energyColumn = column(vtkSmartPointer<vtkDoubleArray>::New(), "Energy");
   // 1 where stage 2 ran away and the frame kept its stage-1 fit.
   auto droppedColumn = column(vtkSmartPointer<vtkIntArray>::New(), "Stage2Dropped");
+  // How each frame was fitted (dmat-fit's errors.csv has the same): its
+  // start ("transferred": the reference mesh carried to the frame, or
+  // "neighbour": the neighbouring frame's fit), the footprint rounds run and
+  // the one kept (0: the start itself), and the safeguards that fired.
+  auto startColumn = column(vtkSmartPointer<vtkStringArray>::New(), "Start");
+  auto roundsColumn = column(vtkSmartPointer<vtkIntArray>::New(), "Rounds");
+  auto keptColumn = column(vtkSmartPointer<vtkIntArray>::New(), "KeptRound");
+  auto strongColumn = column(vtkSmartPointer<vtkIntArray>::New(), "StrongPriorRefit");
+  auto otherStartColumn = column(vtkSmartPointer<vtkIntArray>::New(), "OtherStartTaken");
+  auto retriesColumn = column(vtkSmartPointer<vtkIntArray>::New(), "Stage2DampingRetries");
   // The same errors in % of the diagonal, for the chart.
   auto meanPercentColumn = column(vtkSmartPointer<vtkDoubleArray>::New(), "MeanErrorPercent");
   auto rmsPercentColumn = column(vtkSmartPointer<vtkDoubleArray>::New(), "RMSErrorPercent");
@@ -1127,6 +1138,12 @@ void vtkDeformableMedialMesh::FillFrameErrorsOutput(vtkTable* output) const
     iterationColumn->SetValue(k, f.iterations);
     energyColumn->SetValue(k, f.energy);
     droppedColumn->SetValue(k, f.stage2Rejected ? 1 : 0);
+    startColumn->SetValue(k, dmat::frameStartName(f.start));
+    roundsColumn->SetValue(k, f.rounds);
+    keptColumn->SetValue(k, f.keptRound + 1);
+    strongColumn->SetValue(k, f.strongPriorRefit ? 1 : 0);
+    otherStartColumn->SetValue(k, f.otherStartTaken ? 1 : 0);
+    retriesColumn->SetValue(k, f.dampingRetries);
     meanPercentColumn->SetValue(k, 100.0 * f.errors.mean);
     rmsPercentColumn->SetValue(k, 100.0 * f.errors.rms);
     maxPercentColumn->SetValue(k, 100.0 * f.errors.max);

@@ -17,8 +17,14 @@
         primitive), and the field array SequenceErrorPercentile99 (the 99th percentile of the
         errors over all frames, in %: the GUI's colour range). Output 2, Frame Errors: a table
         with one row per time step: Frame, Time, MeanError, RMSError, MaxError (fractions of the
-        diagonal), Iterations, Energy, Stage2Dropped, and MeanErrorPercent, RMSErrorPercent,
-        MaxErrorPercent; the GUI shows it as a line chart of the mean and max error in %.
+        diagonal), Iterations, Energy, Stage2Dropped; how each frame was fitted: Start
+        (transferred: the reference mesh carried to the frame; neighbour: the neighbouring
+        frame's fit), Rounds (footprint rounds run), KeptRound (the one kept, 0 for the start
+        itself), StrongPriorRefit and OtherStartTaken (1 where the frame was fitted again with
+        the ARAP Weight throughout, or from its other start, because a sphere left the frame or
+        stage 2 ran away), Stage2DampingRetries (stage-2 runs repeated with more damping); and
+        MeanErrorPercent, RMSErrorPercent, MaxErrorPercent; the GUI shows it as a line chart
+        of the mean and max error in %.
         With a Target Error, its field data holds the refinement's spheres against error, one
         value per round (RefinementSpheres, RefinementMeanAverage, RefinementMeanWorst,
         RefinementMaxAverage, RefinementMaxWorst; the Spreadsheet view's Field Data).

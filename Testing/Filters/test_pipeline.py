@@ -107,6 +107,14 @@ def check_sequence(name, frames, medial, reference_frame=0, weight=1.0):
             assert table.GetColumnByName("Iterations").GetValue(k) == int(row["iterations"])
             dropped = table.GetColumnByName("Stage2Dropped").GetValue(k)
             assert dropped == int(row["stage2_dropped"]), (k, dropped, row["stage2_dropped"])
+            # How the frame was fitted: the same start, rounds and safeguards.
+            assert table.GetColumnByName("Start").GetValue(k) == row["start"], (k, row["start"])
+            for column, key in (("Rounds", "rounds"), ("KeptRound", "kept_round"),
+                                ("StrongPriorRefit", "strong_prior_refit"),
+                                ("OtherStartTaken", "other_start"),
+                                ("Stage2DampingRetries", "damping_retries")):
+                got = table.GetColumnByName(column).GetValue(k)
+                assert got == int(row[key]), (k, column, got, row[key])
             assert table.GetColumnByName("Frame").GetValue(k) == k
             assert table.GetColumnByName("Time").GetValue(k) == steps[k]
             # The table's mean and max are the surface arrays' own.
