@@ -39,7 +39,11 @@ def arrays(data):
     if hasattr(data, "GetNumberOfColumns"):
         for i in range(data.GetNumberOfColumns()):
             column = data.GetColumn(i)
-            out["column:" + data.GetColumnName(i)] = vtk_to_numpy(column).copy()
+            if column.IsA("vtkStringArray"):  # Frame Errors' Start
+                values = [column.GetValue(k) for k in range(column.GetNumberOfValues())]
+                out["column:" + data.GetColumnName(i)] = np.array(values)
+            else:
+                out["column:" + data.GetColumnName(i)] = vtk_to_numpy(column).copy()
     return out
 
 
