@@ -29,6 +29,7 @@ add_library(dmat_solver STATIC
   dmat/Delaunay.cpp
   dmat/VoronoiMedialMesh.cpp
   dmat/MedialSimplification.cpp
+  dmat/LoneSpheres.cpp
   dmat/MedialAxisTransform.cpp
   dmat/SurfaceDistance.cpp
   dmat/EnvelopeSampling.cpp

@@ -31,6 +31,7 @@ set(DMAT_SOLVER_TESTS
   test_winding_number
   test_voronoi_medial_mesh
   test_medial_simplification
+  test_lone_spheres
   test_medial_axis_transform
   test_envelope_sampling
   test_envelope_mesh

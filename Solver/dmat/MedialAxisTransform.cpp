@@ -2,6 +2,7 @@
 
 #include "dmat/Correspondence.h"
 #include "dmat/Footprint.h"
+#include "dmat/LoneSpheres.h"
 #include "dmat/FrameFitter.h"
 #include "dmat/ReconstructionError.h"
 #include "dmat/SurfaceValidation.h"
@@ -15,6 +16,7 @@
 #include <cmath>
 #include <future>
 #include <limits>
+#include <numeric>
 #include <optional>
 #include <random>
 #include <unordered_map>
@@ -233,7 +235,64 @@ struct Candidate
   int forcedCollapses = 0;
   bool refined = false;
   double meanError = 0.0;
+  int loneSpheresReplaced = 0;
 };
+
+/// The candidate's spheres fitted to the surface itself (see below); kept
+/// only when that lowers its mean error.
+void refineCandidate(const TriangleSurface& surface, double diagonal, Candidate& c,
+  const std::function<bool()>& cancelled)
+{
+  const std::vector<Primitive> primitives = medialPrimitives(c.mesh);
+  const auto meanError = [&](const std::vector<Vec3>& centers, const std::vector<double>& radii) {
+    return relativeErrorStats(envelopeDistances(surface.vertices, centers, radii, primitives), diagonal)
+      .mean;
+  };
+  // The simplified spheres only keep their quadrics' tangent planes;
+  // fitting them to the surface (the reference frame's own fit, stage 2)
+  // pulls the envelope onto it. Kept only when it lowers the mean error.
+  // A fit that fails (a singular system on a degenerate mesh) leaves the
+  // simplified mesh as it is; cancelling still cancels.
+  // One ARAP weight in every round, as before the fit's weaker prior after
+  // footprint updates (FitParameters::updateArapWeight): with it this
+  // refinement lowered the per-frame medial meshes' mean error by 2-6 % on
+  // horse-gallop, cat-poses, Data/creature and Data/creature-curl but raised
+  // the 626-vertex tube's 2.7-fold (1.40e-5 against 5.25e-6, 200 spheres),
+  // so the transform keeps its measured behaviour.
+  FitParameters fit;
+  fit.updateArapWeight = fit.arapWeight;
+  FrameFit refined;
+  bool fitted = false;
+  try
+  {
+    FrameFitter fitter(c.mesh, primitives,
+      computeCorrespondences(surface.vertices, c.mesh, primitives, fit.correspondenceRule), fit);
+    refined = fitter.fit(surface.vertices, c.mesh.centers, c.mesh.radii, cancelled);
+    fitted = true;
+  }
+  catch (const FitCancelled&)
+  {
+    throw;
+  }
+  catch (const std::runtime_error&)
+  {
+  }
+  // The fit's vertex errors are its spheres' distances to the envelope
+  // (its footprint rule is the signed distance), the values meanError
+  // would compute again.
+  const double refinedError = !fitted ? c.meanError
+    : fit.updateRule == CorrespondenceRule::SignedDistance &&
+        refined.vertexErrors.size() == surface.vertices.size()
+    ? relativeErrorStats(refined.vertexErrors, diagonal).mean
+    : meanError(refined.centers, refined.radii);
+  if (fitted && refinedError < c.meanError)
+  {
+    c.mesh.centers = refined.centers;
+    c.mesh.radii = refined.radii;
+    c.meanError = refinedError;
+    c.refined = true;
+  }
+}
 
 Candidate simplifyAndRefine(const TriangleSurface& surface, const MedialMesh& initial,
   const std::vector<SphereQuadric>& slabQuadrics, const std::vector<SphereQuadric>& touching,
@@ -252,62 +311,50 @@ Candidate simplifyAndRefine(const TriangleSurface& surface, const MedialMesh& in
   SimplificationParameters simplification;
   simplification.targetSpheres = parameters.targetSpheres;
   simplification.stabilityOffset = parameters.relativeStabilityOffset * diagonal * diagonal;
-  SimplificationResult simplified =
-    simplifyMedialMesh(initial, std::move(quadrics), simplification, cancelled);
-  Candidate c;
-  c.mesh = std::move(simplified.mesh);
-  c.forcedCollapses = simplified.forcedCollapses;
-  const std::vector<Primitive> primitives = medialPrimitives(c.mesh);
-  const auto meanError = [&](const std::vector<Vec3>& centers, const std::vector<double>& radii) {
-    return relativeErrorStats(envelopeDistances(surface.vertices, centers, radii, primitives), diagonal)
-      .mean;
+  const auto simplifiedCandidate = [&](const SimplificationResult& simplified) {
+    Candidate c;
+    c.mesh = simplified.mesh;
+    c.forcedCollapses = simplified.forcedCollapses;
+    c.meanError = relativeErrorStats(envelopeDistances(surface.vertices, c.mesh.centers,
+                                       c.mesh.radii, medialPrimitives(c.mesh)),
+      diagonal)
+                    .mean;
+    if (parameters.refine)
+    {
+      refineCandidate(surface, diagonal, c, cancelled);
+    }
+    return c;
   };
-  c.meanError = meanError(c.mesh.centers, c.mesh.radii);
-  if (parameters.refine)
+  Candidate c = simplifiedCandidate(simplifyMedialMesh(initial, quadrics, simplification, cancelled));
+  const std::vector<int> lone = loneSpheres(c.mesh);
+  if (parameters.reuseLoneSphereBudget && !lone.empty() && c.mesh.sphereCount() > 1)
   {
-    // The simplified spheres only keep their quadrics' tangent planes;
-    // fitting them to the surface (the reference frame's own fit, stage 2)
-    // pulls the envelope onto it. Kept only when it lowers the mean error.
-    // A fit that fails (a singular system on a degenerate mesh) leaves the
-    // simplified mesh as it is; cancelling still cancels.
-    // One ARAP weight in every round, as before the fit's weaker prior after
-    // footprint updates (FitParameters::updateArapWeight): with it this
-    // refinement lowered the per-frame medial meshes' mean error by 2-6 % on
-    // horse-gallop, cat-poses, Data/creature and Data/creature-curl but raised
-    // the 626-vertex tube's 2.7-fold (1.40e-5 against 5.25e-6, 200 spheres),
-    // so the transform keeps its measured behaviour.
-    FitParameters fit;
-    fit.updateArapWeight = fit.arapWeight;
-    FrameFit refined;
-    bool fitted = false;
-    try
+    // Most lone spheres (small components of the initial mesh, collapsed to
+    // one sphere each) add little: simplify to the target plus their number,
+    // then drop that many lone spheres, those whose loss raises the error
+    // least, so that the budget goes to the connected medial mesh. Kept when
+    // its mean error (after the refinement, which decides) is lower.
+    simplification.targetSpheres = parameters.targetSpheres + static_cast<int>(lone.size());
+    SimplificationResult wider = simplifyMedialMesh(initial, quadrics, simplification, cancelled);
+    const std::vector<int> wideLone = loneSpheres(wider.mesh);
+    if (wider.mesh.sphereCount() == simplification.targetSpheres && wideLone.size() >= lone.size())
     {
-      FrameFitter fitter(c.mesh, primitives,
-        computeCorrespondences(surface.vertices, c.mesh, primitives, fit.correspondenceRule), fit);
-      refined = fitter.fit(surface.vertices, c.mesh.centers, c.mesh.radii, cancelled);
-      fitted = true;
-    }
-    catch (const FitCancelled&)
-    {
-      throw;
-    }
-    catch (const std::runtime_error&)
-    {
-    }
-    // The fit's vertex errors are its spheres' distances to the envelope
-    // (its footprint rule is the signed distance), the values meanError
-    // would compute again.
-    const double refinedError = !fitted ? c.meanError
-      : fit.updateRule == CorrespondenceRule::SignedDistance &&
-          refined.vertexErrors.size() == surface.vertices.size()
-      ? relativeErrorStats(refined.vertexErrors, diagonal).mean
-      : meanError(refined.centers, refined.radii);
-    if (fitted && refinedError < c.meanError)
-    {
-      c.mesh.centers = refined.centers;
-      c.mesh.radii = refined.radii;
-      c.meanError = refinedError;
-      c.refined = true;
+      const std::vector<double> gains = loneSphereGains(surface.vertices, wider.mesh, wideLone);
+      std::vector<int> order(wideLone.size());
+      std::iota(order.begin(), order.end(), 0);
+      std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return gains[a] < gains[b]; });
+      std::vector<int> drop;
+      for (std::size_t k = 0; k < lone.size(); ++k)
+      {
+        drop.push_back(wideLone[order[k]]);
+      }
+      wider.mesh = withoutLoneSpheres(wider.mesh, drop);
+      Candidate replaced = simplifiedCandidate(wider);
+      if (replaced.meanError < c.meanError)
+      {
+        replaced.loneSpheresReplaced = static_cast<int>(lone.size());
+        c = std::move(replaced);
+      }
     }
   }
   return c;
@@ -531,6 +578,7 @@ MedialAxisResult transformOfUnitSurface(const TriangleSurface& surface,
   result.forcedCollapses = candidates[best].forcedCollapses;
   result.refined = candidates[best].refined;
   result.meanError = candidates[best].meanError;
+  result.loneSpheresReplaced = candidates[best].loneSpheresReplaced;
   result.simplifySeconds = secondsSince(simplifyStart);
   report(1.0);
   return result;

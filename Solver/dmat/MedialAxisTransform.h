@@ -60,6 +60,10 @@ struct MedialAxisParameters
   double maxFlatFraction = 1e-3;
   bool slabQuadrics = true;
   std::vector<double> contactWeights = {0.1, 0.0};
+  /// When the simplification leaves L lone spheres (see LoneSpheres.h),
+  /// simplify again to targetSpheres + L and drop the L lone spheres that add
+  /// least, keeping that mesh when its mean error is lower.
+  bool reuseLoneSphereBudget = true;
 
   /// Throws std::invalid_argument naming the first parameter out of range
   /// (targetSpheres outside kMinTargetSpheres..kMaxTargetSpheres, ...).
@@ -81,6 +85,7 @@ struct MedialAxisResult
   bool jittered = false;            ///< the kept result is of jittered samples (maxFlatFraction)
   double contactWeight = 0.0;       ///< the kept candidate's
   double meanError = 0.0;           ///< its mean surface-to-envelope error / diagonal
+  int loneSpheresReplaced = 0;      ///< lone spheres whose budget went to the rest (reuseLoneSphereBudget)
   double voronoiSeconds = 0.0;      ///< samples, Delaunay, inside test
   double simplifySeconds = 0.0;     ///< simplifications and refinements
 };

@@ -248,8 +248,9 @@ int run(int argc, char** argv)
           ? "the initial Voronoi medial mesh has no more"
           : "no edge was left to collapse (separate parts)");
     }
-    std::printf("forced collapses %d, refined %s, contact weight %g\n", result.forcedCollapses,
-      result.refined ? "yes" : "no", result.contactWeight);
+    std::printf("forced collapses %d, refined %s, contact weight %g, lone spheres replaced %d\n",
+      result.forcedCollapses, result.refined ? "yes" : "no", result.contactWeight,
+      result.loneSpheresReplaced);
     std::printf("threads %d\ntime_voronoi_s %.3f\ntime_simplify_s %.3f\ntime_total_s %.3f\n",
       threads.threads, result.voronoiSeconds, result.simplifySeconds, total);
   }
