@@ -108,6 +108,8 @@ public:
   const FitParameters& parameters() const { return parameters_; }
   /// The positivity bound of each radius.
   const std::vector<double>& radiusBounds() const { return radiusBounds_; }
+  /// How many of `radii` are at their positivity bound (within 1e-12 relative).
+  int radiiAtBound(const std::vector<double>& radii) const;
   /// `fit` kept its stage 2 and no sphere of it left the frame
   /// (spheresOutsideFrame with these bounds).
   bool isClean(const std::vector<Vec3>& vertices, const FrameFit& fit) const;
@@ -142,8 +144,6 @@ private:
   /// the reference's vertices and spheres.
   void checkStart(const std::vector<Vec3>& vertices, const std::vector<Vec3>& centers,
     const std::vector<double>& radii) const;
-  /// The radii within kReportedAtBoundSlack of their positivity bound.
-  int radiiAtBound(const std::vector<double>& radii) const;
   /// The spheres, motions, energy and stage-2 outcome of `from` into `to`,
   /// as the result of `round` (-1: the start).
   static void keepSpheres(const FrameFit& from, int round, FrameFit& to);

@@ -357,12 +357,21 @@ RefinedSequence fitSequenceToTarget(const FrameSource& frames, const MedialMesh&
     const MedialMesh refined = splitEdges(base, splits);
     progress(0.0, "refining: " + std::to_string(refined.sphereCount()) + " spheres");
 
-    // Every frame from its previous fit, the new spheres at their edges'
-    // midpoints (the same envelope): the frames do not depend on each other.
+    // Every frame from its previous fit, the new spheres on their edges
+    // (the same envelope, so the same errors): the frames do not depend on
+    // each other. A frame within the target is kept so, not refitted (a
+    // refit only lowers its errors, and the target does not ask for that):
+    // measured on horse-gallop with a target max of 1e-2, 9 refinements
+    // took 33 s refitting every frame.
     start = Clock::now();
     const TriangleSurface referenceSurface = frames.load(referenceFrame);
     SequenceFit fit(refined, referenceSurface, referenceFrame, frames.frameCount,
       refitParameters, frames.names);
+    std::vector<char> refit(out.fit.frames.size(), target.refitEveryFrame ? 1 : 0);
+    for (int k : above)
+    {
+      refit[k] = 1;
+    }
     const std::vector<int> order = fit.frameOrder();
     for (std::size_t n = 0; n < order.size(); ++n)
     {
@@ -371,13 +380,14 @@ RefinedSequence fitSequenceToTarget(const FrameSource& frames, const MedialMesh&
       std::vector<Vec3> centers = previous.centers;
       std::vector<double> radii = previous.radii;
       addSplitSpheres(splits, centers, radii);
-      if (k == referenceFrame)
+      const TriangleSurface surface = k == referenceFrame ? referenceSurface : frames.load(k);
+      if (refit[k])
       {
-        fit.fitFrameFrom(k, referenceSurface, centers, radii, cancelled);
+        fit.fitFrameFrom(k, surface, centers, radii, cancelled);
       }
       else
       {
-        fit.fitFrameFrom(k, frames.load(k), centers, radii, cancelled);
+        fit.keepFrameAsIs(k, surface, centers, radii, previous.energy);
       }
       progress(static_cast<double>(n + 1) / order.size(),
         std::to_string(refined.sphereCount()) + " spheres: frame " + std::to_string(k));

@@ -31,6 +31,10 @@ struct RefinementTarget
   /// Spheres added per refinement, as a fraction of the current count (at
   /// least one): fewer refits against a few spheres more than needed.
   double batchFraction = 0.05;
+  /// Refit every frame after each refinement; by default only the frames
+  /// above the target are refitted, the others keep their fit with the new
+  /// spheres on their edges (the same envelope and errors).
+  bool refitEveryFrame = false;
 
   /// Throws std::invalid_argument naming the offending value.
   void validate() const;

@@ -5,6 +5,7 @@
 #include "dmat/Timing.h"
 #include "dmat/UnreferencedVertices.h"
 
+#include <cmath>
 #include <limits>
 
 #include <cstdio>
@@ -356,6 +357,42 @@ const FrameResult& SequenceFit::fitFrameFrom(int k, const TriangleSurface& surfa
   }
   out.fitSeconds = secondsSince(fitStart);
   return record(k, vertices, std::move(fit), std::move(out));
+}
+
+const FrameResult& SequenceFit::keepFrameAsIs(int k, const TriangleSurface& surface,
+  const std::vector<Vec3>& centers, const std::vector<double>& radii, double energy)
+{
+  checkFrame(k, surface);
+  if (static_cast<int>(centers.size()) != reference_.sphereCount() ||
+    static_cast<int>(radii.size()) != reference_.sphereCount())
+  {
+    throw std::invalid_argument(
+      frameName(k) + ": the spheres kept are not the reference medial mesh's");
+  }
+  std::vector<Vec3> storage;
+  const std::vector<Vec3>& vertices = fittedVertices(surface, storage);
+  FrameResult out;
+  out.frame = k;
+  out.start = FrameStart::Given;
+  out.notRefitted = true;
+  const auto start = Clock::now();
+  FrameFit kept;
+  kept.centers = centers;
+  kept.radii = radii;
+  kept.energy = energy;
+  kept.keptRound = -1;
+  // The footprints of the spheres as they are (rotations the identity).
+  const std::vector<Mat3> identity(result_.primitives.size(), Mat3::Identity());
+  kept.correspondences = frameCorrespondences(vertices, centers, radii, result_.primitives,
+    identity, CorrespondenceRule::SignedDistance, hints_);
+  kept.vertexErrors.resize(kept.correspondences.size());
+  for (std::size_t i = 0; i < kept.vertexErrors.size(); ++i)
+  {
+    kept.vertexErrors[i] = std::abs(kept.correspondences[i].signedDistance);
+  }
+  kept.radiiAtBound = fitter_->radiiAtBound(radii);
+  out.fitSeconds = secondsSince(start);
+  return record(k, vertices, std::move(kept), std::move(out));
 }
 
 const FrameResult& SequenceFit::record(

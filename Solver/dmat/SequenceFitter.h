@@ -57,6 +57,8 @@ struct FrameResult
   int rounds = 0;     ///< FrameFit::rounds
   int keptRound = 0;  ///< FrameFit::keptRound
   int dampingRetries = 0; ///< FrameFit::dampingRetries (of both starts' fits when both ran)
+  /// SequenceFit::keepFrameAsIs: the spheres are the given ones, not fitted.
+  bool notRefitted = false;
   /// The start taken (FrameStart::Neighbour or ::Transferred; the reference
   /// frame starts from the reference medial mesh and reports Transferred;
   /// fitFrameFrom reports Given).
@@ -128,6 +130,14 @@ public:
   const FrameResult& fitFrameFrom(int k, const TriangleSurface& surface,
     const std::vector<Vec3>& centers, const std::vector<double>& radii,
     const std::function<bool()>& cancelled = {});
+
+  /// Records the given spheres as frame k's result without fitting them:
+  /// their footprints and errors are measured, no iteration runs (rounds 0,
+  /// notRefitted set). The refinement keeps a frame within its target so, its
+  /// previous fit with the new spheres on their edges: the same envelope, so
+  /// the same errors.
+  const FrameResult& keepFrameAsIs(int k, const TriangleSurface& surface,
+    const std::vector<Vec3>& centers, const std::vector<double>& radii, double energy);
 
   /// Fits frame k from the reference medial mesh carried to it by the
   /// surface's motion (FrameStart::Transferred), whatever the other frames:

@@ -156,6 +156,47 @@ TEST(Refinement, MeetsAReachableTargetOnEveryFrameWithOneConnectivity)
   }
 }
 
+// After a refinement only the frames above the target are refitted; a frame
+// within it keeps its fit with the new spheres on their edges, which has the
+// same envelope, so its errors stay within the target (measured on
+// horse-gallop, target max 1e-2: 225 spheres in 8.6 s against 234 in 33 s
+// refitting every frame).
+TEST(Refinement, FramesWithinTheTargetAreKeptNotRefitted)
+{
+  const std::vector<TriangleSurface> frames = tubeFrames();
+  const MedialMesh reference = tubeReference();
+  RefinementTarget target;
+  target.maxError = 1e-2;
+  target.maxSpheres = 16;
+  const RefinedSequence kept =
+    fitSequenceToTarget(framesInMemory(frames), reference, 0, FitParameters{}, target);
+  target.refitEveryFrame = true;
+  const RefinedSequence all =
+    fitSequenceToTarget(framesInMemory(frames), reference, 0, FitParameters{}, target);
+  ASSERT_TRUE(kept.targetMet) << kept.message;
+  ASSERT_TRUE(all.targetMet) << all.message;
+  int notRefitted = 0;
+  for (const FrameResult& f : kept.fit.frames)
+  {
+    if (f.notRefitted)
+    {
+      ++notRefitted;
+      EXPECT_LE(f.errors.max, target.maxError) << "frame " << f.frame;
+      EXPECT_EQ(f.iterations, 0) << "frame " << f.frame;
+      EXPECT_EQ(f.rounds, 0) << "frame " << f.frame;
+    }
+    else
+    {
+      EXPECT_GT(f.iterations, 0) << "frame " << f.frame;
+    }
+  }
+  EXPECT_GT(notRefitted, 0); // some frame was within the target before the last refinement
+  for (const FrameResult& f : all.fit.frames)
+  {
+    EXPECT_FALSE(f.notRefitted) << "frame " << f.frame;
+  }
+}
+
 TEST(Refinement, AnUnreachableTargetStopsAtTheBudgetAndSaysSo)
 {
   const std::vector<TriangleSurface> frames = tubeFrames();
