@@ -3,7 +3,6 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
-#include <vector>
 
 namespace dmat
 {
@@ -88,7 +87,6 @@ FrameMoments computeFrameMoments(const ArapModel& model, const std::vector<Vec3>
   FrameMoments moments;
   moments.targetSum.resize(primitiveCount);
   moments.targetNormal.resize(primitiveCount);
-#pragma omp parallel for schedule(dynamic, 16)
   for (int j = 0; j < primitiveCount; ++j)
   {
     std::array<Vec3, 3> sum{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
@@ -121,12 +119,8 @@ double arapEnergy(const ArapModel& model, const std::vector<Vec3>& vertices,
   const std::vector<Vec3>& centers, const std::vector<double>& radii,
   const RigidMotions& motions)
 {
-  // The vertices' terms in parallel, summed in their order: the same E,
-  // bit for bit, on any number of threads.
-  const int n = static_cast<int>(model.correspondences.size());
-  std::vector<double> terms(n);
-#pragma omp parallel for schedule(static)
-  for (int i = 0; i < n; ++i)
+  double q = 0.0;
+  for (int i = 0; i < static_cast<int>(model.correspondences.size()); ++i)
   {
     const Correspondence& c = model.correspondences[i];
     const Primitive& p = model.primitives[c.primitive];
@@ -138,13 +132,8 @@ double arapEnergy(const ArapModel& model, const std::vector<Vec3>& vertices,
       radius += c.barycentric[a] * radii[p.spheres[a]];
     }
     // Q_j: c_ij + R_j u_ij r_ij - v_i.
-    terms[i] = (center + radius * (motions.rotations[c.primitive] * c.normal) - vertices[i])
-                 .squaredNorm();
-  }
-  double q = 0.0;
-  for (double term : terms)
-  {
-    q += term;
+    q += (center + radius * (motions.rotations[c.primitive] * c.normal) - vertices[i])
+           .squaredNorm();
   }
   double arap = 0.0;
   for (int j = 0; j < static_cast<int>(model.primitives.size()); ++j)

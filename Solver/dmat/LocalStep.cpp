@@ -95,8 +95,11 @@ void localStep(const ArapModel& model, const FrameMoments& moments,
   motions.rotations.resize(primitiveCount, Mat3::Identity());
   motions.translations.resize(primitiveCount, Vec3::Zero());
   const double w = model.arapWeight;
-  // Each primitive's motion is its own minimisation (Eq. (15)).
-#pragma omp parallel for schedule(dynamic, 16)
+  // Serial on purpose, like arapEnergy and computeFrameMoments: run in
+  // parallel (a few hundred primitives, several loops an iteration) they
+  // made the horse's fit 0.86x as long alone but 4.4x as long with two fits
+  // at once on the 2 cores (libgomp's barriers waiting on a descheduled
+  // thread; measured with farm-bench, issue 14's speed work).
   for (int j = 0; j < primitiveCount; ++j)
   {
     const Primitive& p = model.primitives[j];

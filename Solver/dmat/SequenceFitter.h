@@ -133,9 +133,10 @@ public:
 
   /// Records the given spheres as frame k's result without fitting them:
   /// their footprints and errors are measured, no iteration runs (rounds 0,
-  /// notRefitted set). The refinement keeps a frame within its target so, its
-  /// previous fit with the new spheres on their edges: the same envelope, so
-  /// the same errors.
+  /// notRefitted set), and the energy reported is `energy` (the previous
+  /// fit's). The refinement keeps a frame within its target so, its previous
+  /// fit with the new spheres on their edges: the same envelope, so the same
+  /// errors.
   const FrameResult& keepFrameAsIs(int k, const TriangleSurface& surface,
     const std::vector<Vec3>& centers, const std::vector<double>& radii, double energy);
 
