@@ -327,13 +327,7 @@ const FrameResult& SequenceFit::fitFrameFrom(int k, const TriangleSurface& surfa
   const std::vector<Vec3>& centers, const std::vector<double>& radii,
   const std::function<bool()>& cancelled)
 {
-  checkFrame(k, surface);
-  if (static_cast<int>(centers.size()) != reference_.sphereCount() ||
-    static_cast<int>(radii.size()) != reference_.sphereCount())
-  {
-    throw std::invalid_argument(
-      frameName(k) + ": the start does not have the reference medial mesh's spheres");
-  }
+  checkGivenSpheres(k, surface, centers, radii, "the start");
   std::vector<Vec3> storage;
   const std::vector<Vec3>& vertices = fittedVertices(surface, storage);
   FrameResult out;
@@ -347,13 +341,10 @@ const FrameResult& SequenceFit::fitFrameFrom(int k, const TriangleSurface& surfa
   }
   else
   {
-    // The footprints of the start itself (rotations the identity, so u = n):
-    // a start near the fit, e.g. the same frame's fit before a refinement,
-    // is then already an update round.
-    const std::vector<Mat3> identity(result_.primitives.size(), Mat3::Identity());
-    const std::vector<Correspondence> footprints = frameCorrespondences(vertices,
-      centers, radii, result_.primitives, identity, parameters_.updateRule, hints_);
-    fit = fitter_->fit(vertices, centers, radii, footprints, cancelled, true);
+    // The footprints of the start itself: a start near the fit, e.g. the
+    // same frame's fit before a refinement, is then already an update round.
+    fit = fitter_->fit(vertices, centers, radii,
+      footprintsOf(vertices, centers, radii, parameters_.updateRule), cancelled, true);
   }
   out.fitSeconds = secondsSince(fitStart);
   return record(k, vertices, std::move(fit), std::move(out));
@@ -362,13 +353,7 @@ const FrameResult& SequenceFit::fitFrameFrom(int k, const TriangleSurface& surfa
 const FrameResult& SequenceFit::keepFrameAsIs(int k, const TriangleSurface& surface,
   const std::vector<Vec3>& centers, const std::vector<double>& radii, double energy)
 {
-  checkFrame(k, surface);
-  if (static_cast<int>(centers.size()) != reference_.sphereCount() ||
-    static_cast<int>(radii.size()) != reference_.sphereCount())
-  {
-    throw std::invalid_argument(
-      frameName(k) + ": the spheres kept are not the reference medial mesh's");
-  }
+  checkGivenSpheres(k, surface, centers, radii, "the spheres kept");
   std::vector<Vec3> storage;
   const std::vector<Vec3>& vertices = fittedVertices(surface, storage);
   FrameResult out;
@@ -381,10 +366,9 @@ const FrameResult& SequenceFit::keepFrameAsIs(int k, const TriangleSurface& surf
   kept.radii = radii;
   kept.energy = energy;
   kept.keptRound = -1;
-  // The footprints of the spheres as they are (rotations the identity).
-  const std::vector<Mat3> identity(result_.primitives.size(), Mat3::Identity());
-  kept.correspondences = frameCorrespondences(vertices, centers, radii, result_.primitives,
-    identity, CorrespondenceRule::SignedDistance, hints_);
+  // Signed: the smallest signed distance is the distance to the envelope.
+  kept.correspondences =
+    footprintsOf(vertices, centers, radii, CorrespondenceRule::SignedDistance);
   kept.vertexErrors.resize(kept.correspondences.size());
   for (std::size_t i = 0; i < kept.vertexErrors.size(); ++i)
   {
@@ -393,6 +377,28 @@ const FrameResult& SequenceFit::keepFrameAsIs(int k, const TriangleSurface& surf
   kept.radiiAtBound = fitter_->radiiAtBound(radii);
   out.fitSeconds = secondsSince(start);
   return record(k, vertices, std::move(kept), std::move(out));
+}
+
+void SequenceFit::checkGivenSpheres(int k, const TriangleSurface& surface,
+  const std::vector<Vec3>& centers, const std::vector<double>& radii,
+  const std::string& what) const
+{
+  checkFrame(k, surface);
+  if (static_cast<int>(centers.size()) != reference_.sphereCount() ||
+    static_cast<int>(radii.size()) != reference_.sphereCount())
+  {
+    throw std::invalid_argument(
+      frameName(k) + ": " + what + " does not have the reference medial mesh's spheres");
+  }
+}
+
+std::vector<Correspondence> SequenceFit::footprintsOf(const std::vector<Vec3>& vertices,
+  const std::vector<Vec3>& centers, const std::vector<double>& radii,
+  CorrespondenceRule rule) const
+{
+  const std::vector<Mat3> identity(result_.primitives.size(), Mat3::Identity());
+  return frameCorrespondences(
+    vertices, centers, radii, result_.primitives, identity, rule, hints_);
 }
 
 const FrameResult& SequenceFit::record(

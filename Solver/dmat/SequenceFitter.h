@@ -158,6 +158,15 @@ private:
   /// Frame k's surface against the reference frame's (counts, triangles,
   /// finite); throws std::invalid_argument naming the frame.
   void checkFrame(int k, const TriangleSurface& surface) const;
+  /// checkFrame, and that the given spheres are the reference medial mesh's
+  /// (`what` names them in the error: "the start", "the spheres kept").
+  void checkGivenSpheres(int k, const TriangleSurface& surface, const std::vector<Vec3>& centers,
+    const std::vector<double>& radii, const std::string& what) const;
+  /// The footprints of the given spheres themselves (rotations the identity,
+  /// so u = n), by `rule`.
+  std::vector<Correspondence> footprintsOf(const std::vector<Vec3>& vertices,
+    const std::vector<Vec3>& centers, const std::vector<double>& radii,
+    CorrespondenceRule rule) const;
   /// The frame's referenced vertices (the fit's vertices), in `storage`
   /// when some vertex is dropped.
   const std::vector<Vec3>& fittedVertices(
