@@ -238,16 +238,21 @@ struct Candidate
   int loneSpheresReplaced = 0;
 };
 
+/// The mean distance of the surface's vertices to the envelope of the
+/// primitives with the given spheres, over `diagonal`.
+double meanEnvelopeError(const TriangleSurface& surface, const std::vector<Primitive>& primitives,
+  const std::vector<Vec3>& centers, const std::vector<double>& radii, double diagonal)
+{
+  return relativeErrorStats(envelopeDistances(surface.vertices, centers, radii, primitives), diagonal)
+    .mean;
+}
+
 /// The candidate's spheres fitted to the surface itself (see below); kept
 /// only when that lowers its mean error.
 void refineCandidate(const TriangleSurface& surface, double diagonal, Candidate& c,
   const std::function<bool()>& cancelled)
 {
   const std::vector<Primitive> primitives = medialPrimitives(c.mesh);
-  const auto meanError = [&](const std::vector<Vec3>& centers, const std::vector<double>& radii) {
-    return relativeErrorStats(envelopeDistances(surface.vertices, centers, radii, primitives), diagonal)
-      .mean;
-  };
   // The simplified spheres only keep their quadrics' tangent planes;
   // fitting them to the surface (the reference frame's own fit, stage 2)
   // pulls the envelope onto it. Kept only when it lowers the mean error.
@@ -284,7 +289,7 @@ void refineCandidate(const TriangleSurface& surface, double diagonal, Candidate&
     : fit.updateRule == CorrespondenceRule::SignedDistance &&
         refined.vertexErrors.size() == surface.vertices.size()
     ? relativeErrorStats(refined.vertexErrors, diagonal).mean
-    : meanError(refined.centers, refined.radii);
+    : meanEnvelopeError(surface, primitives, refined.centers, refined.radii, diagonal);
   if (fitted && refinedError < c.meanError)
   {
     c.mesh.centers = refined.centers;
@@ -315,10 +320,8 @@ Candidate simplifyAndRefine(const TriangleSurface& surface, const MedialMesh& in
     Candidate c;
     c.mesh = simplified.mesh;
     c.forcedCollapses = simplified.forcedCollapses;
-    c.meanError = relativeErrorStats(envelopeDistances(surface.vertices, c.mesh.centers,
-                                       c.mesh.radii, medialPrimitives(c.mesh)),
-      diagonal)
-                    .mean;
+    c.meanError =
+      meanEnvelopeError(surface, medialPrimitives(c.mesh), c.mesh.centers, c.mesh.radii, diagonal);
     if (parameters.refine)
     {
       refineCandidate(surface, diagonal, c, cancelled);
