@@ -84,6 +84,23 @@ std::vector<TriangleSurface> catPoses()
   return frames;
 }
 
+/// E never rises within a stage of the fit (it changes with the footprints
+/// between stages): every step of energyHistory between two stageStarts.
+void expectEnergyNeverRisesWithinAStage(const FrameFit& fit, const std::string& what)
+{
+  for (std::size_t s = 0; s < fit.stageStarts.size(); ++s)
+  {
+    const int begin = fit.stageStarts[s];
+    const int end = s + 1 < fit.stageStarts.size() ? fit.stageStarts[s + 1]
+                                                   : static_cast<int>(fit.energyHistory.size());
+    for (int k = begin + 1; k < end; ++k)
+    {
+      EXPECT_LE(fit.energyHistory[k], fit.energyHistory[k - 1] * (1.0 + 1e-12))
+        << what << ", stage " << s << " step " << k;
+    }
+  }
+}
+
 double sequenceMean(const SequenceResult& r)
 {
   double sum = 0.0;
@@ -207,17 +224,7 @@ TEST(FootprintUpdates, EnergyNeverRisesWithinAStageAndTheBestRoundIsKept)
   // Within each stage E never rises (it changes with the footprints between
   // stages).
   ASSERT_FALSE(fit.stageStarts.empty());
-  for (std::size_t s = 0; s < fit.stageStarts.size(); ++s)
-  {
-    const int begin = fit.stageStarts[s];
-    const int end = s + 1 < fit.stageStarts.size() ? fit.stageStarts[s + 1]
-                                                   : static_cast<int>(fit.energyHistory.size());
-    for (int k = begin + 1; k < end; ++k)
-    {
-      EXPECT_LE(fit.energyHistory[k], fit.energyHistory[k - 1] * (1.0 + 1e-12))
-        << "stage " << s << " step " << k;
-    }
-  }
+  expectEnergyNeverRisesWithinAStage(fit, "tube frame 11");
   // The kept round is the one of the lowest mean error, and the reported
   // errors are its spheres' distances to the envelope (brute force).
   const auto lowest = std::min_element(fit.roundErrors.begin(), fit.roundErrors.end());
@@ -277,17 +284,7 @@ TEST(FootprintUpdates, EveryDampingRetryIsCountedAndItsStageKeepsEnergyFalling)
     const int stages = fit.rounds + (fit.rounds - 1) + fit.dampingRetries;
     EXPECT_EQ(static_cast<int>(fit.stageStarts.size()), stages) << "frame " << k;
     retried += fit.dampingRetries > 1;
-    for (std::size_t s = 0; s < fit.stageStarts.size(); ++s)
-    {
-      const int begin = fit.stageStarts[s];
-      const int end = s + 1 < fit.stageStarts.size() ? fit.stageStarts[s + 1]
-                                                     : static_cast<int>(fit.energyHistory.size());
-      for (int i = begin + 1; i < end; ++i)
-      {
-        EXPECT_LE(fit.energyHistory[i], fit.energyHistory[i - 1] * (1.0 + 1e-12))
-          << "frame " << k << ", stage " << s << " step " << i;
-      }
-    }
+    expectEnergyNeverRisesWithinAStage(fit, "frame " + std::to_string(k));
   }
   // Some frame's stage 2 was repeated more than once, so the count above was
   // put to the test (the old one gave 0 or 1 a round: 3 stages against 6).
