@@ -393,6 +393,13 @@ void vtkDeformableMedialMesh::BeginFit()
   {
     error = refinementError(this->TargetError, this->TargetMeanError, this->MaximumNumberOfSpheres);
   }
+  if (error.empty() && !(this->SequencePlacedSpheres >= 0.0 && this->SequencePlacedSpheres <= 0.5))
+  {
+    char got[32];
+    std::snprintf(got, sizeof got, "%g", this->SequencePlacedSpheres);
+    error = std::string("SequencePlacedSpheres must be a fraction in [0, 0.5] of NumberOfSpheres, "
+                        "got ") + got;
+  }
   if (!error.empty())
   {
     // Reported below, before any pass.
@@ -608,9 +615,11 @@ vtkDeformableMedialMesh::PassOutcome vtkDeformableMedialMesh::FitSurface(
     if (passes.next == 0)
     {
       // The reference frame's pass sets the fit up.
+      // The spheres placed by the sequence are split in after the fit
+      // (FitToTarget); the transform makes the others.
       passes.reference = referenceMedialMesh(referenceInput,
-        this->ReferenceMedialMeshFileName, surface, passes.referenceFrame, this->NumberOfSpheres,
-        cancelled, this->ReferenceInUse);
+        this->ReferenceMedialMeshFileName, surface, passes.referenceFrame,
+        this->NumberOfSpheres - this->PlacedSpheres(), cancelled, this->ReferenceInUse);
       if (this->AutomaticReferenceFrame)
       {
         this->ReferenceInUse += "; time step " + std::to_string(passes.referenceFrame) +
@@ -771,6 +780,18 @@ void vtkDeformableMedialMesh::ShareSplitResult()
   }
 }
 
+int vtkDeformableMedialMesh::PlacedSpheres()
+{
+  const bool computed = this->GetNumberOfInputConnections(1) == 0 &&
+    this->ReferenceMedialMeshFileName.empty();
+  if (!computed || !(this->SequencePlacedSpheres >= 0.0 && this->SequencePlacedSpheres <= 0.5) ||
+    !dmat::targetSpheresError(this->NumberOfSpheres).empty())
+  {
+    return 0;
+  }
+  return dmat::sequencePlacedSpheres(this->NumberOfSpheres, this->SequencePlacedSpheres);
+}
+
 vtkDeformableMedialMesh::PassOutcome vtkDeformableMedialMesh::FitToTarget()
 {
   Internals& in = *this->Internal;
@@ -778,7 +799,11 @@ vtkDeformableMedialMesh::PassOutcome vtkDeformableMedialMesh::FitToTarget()
   dmat::RefinementTarget target;
   target.maxError = this->TargetError;
   target.meanError = this->TargetMeanError;
-  target.maxSpheres = this->MaximumNumberOfSpheres;
+  target.sequencePlacedSpheres = this->PlacedSpheres();
+  // The budget counts from all NumberOfSpheres (0: twice those).
+  target.maxSpheres = this->MaximumNumberOfSpheres == 0 && target.sequencePlacedSpheres > 0
+    ? 2 * this->NumberOfSpheres
+    : this->MaximumNumberOfSpheres;
   dmat::FrameSource frames;
   frames.frameCount = in.frameCount();
   frames.load = [&passes](int k) {
@@ -812,8 +837,16 @@ vtkDeformableMedialMesh::PassOutcome vtkDeformableMedialMesh::FitToTarget()
   const dmat::RefinedSequence& refined = *passes.refined;
   this->WarnOfUnreferencedPoints(
     refined.fit.unreferencedVertices, refined.fit.correspondences.size());
-  this->ReferenceInUse += "; refined to " + std::to_string(refined.reference.sphereCount()) +
-    " spheres: " + refined.message;
+  if (refined.placedSpheres > 0)
+  {
+    this->ReferenceInUse += "; " + std::to_string(refined.placedSpheres) + " of " +
+      std::to_string(this->NumberOfSpheres) + " spheres placed by the sequence";
+  }
+  if (target.any())
+  {
+    this->ReferenceInUse += "; refined to " +
+      std::to_string(refined.reference.sphereCount()) + " spheres: " + refined.message;
+  }
   if (!refined.targetMet)
   {
     vtkWarningMacro(<< "The refinement stopped short of its target: " << refined.message);
@@ -1186,6 +1219,7 @@ void vtkDeformableMedialMesh::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ReferenceFrame: " << this->ReferenceFrame << "\n"
      << indent << "AutomaticReferenceFrame: " << this->AutomaticReferenceFrame << "\n"
      << indent << "NumberOfSpheres: " << this->NumberOfSpheres << "\n"
+     << indent << "SequencePlacedSpheres: " << this->SequencePlacedSpheres << "\n"
      << indent << "ARAPWeight: " << this->ARAPWeight << "\n"
      << indent << "ARAPWeightAfterUpdates: " << this->ARAPWeightAfterUpdates << "\n"
      << indent << "MaxIterations: " << this->MaxIterations << "\n"

@@ -94,6 +94,15 @@ public:
   /// the medial axis transform when no ReferenceMedialMesh is given (200).
   vtkSetMacro(NumberOfSpheres, int);
   vtkGetMacro(NumberOfSpheres, int);
+  /// The fraction of those NumberOfSpheres placed by the sequence, in [0,
+  /// 0.5] (default 0.1; dmat-fit --sequence-spheres): the medial axis
+  /// transform of the reference frame gets the others, and these are split
+  /// in where the fit's error over all time steps is, in two rounds, each a
+  /// refit (dmat::RefinementTarget::sequencePlacedSpheres). 0: every sphere
+  /// from the reference frame. Not used with a given reference medial mesh;
+  /// none below 20 spheres.
+  vtkSetMacro(SequencePlacedSpheres, double);
+  vtkGetMacro(SequencePlacedSpheres, double);
   /// w of Eq. (8), > 0, while a frame is fitted to the reference frame's
   /// correspondences (default 0.1).
   vtkSetMacro(ARAPWeight, double);
@@ -188,7 +197,13 @@ private:
   /// With a target (TargetError, TargetMeanError) the passes only keep the
   /// time steps; after the last one this fits them all and refines.
   PassOutcome FitToTarget();
-  bool Refines() const { return this->TargetError > 0.0 || this->TargetMeanError > 0.0; }
+  bool Refines()
+  {
+    return this->TargetError > 0.0 || this->TargetMeanError > 0.0 || this->PlacedSpheres() > 0;
+  }
+  /// The spheres placed by the sequence in this fit: those of
+  /// SequencePlacedSpheres when the reference medial mesh is computed, else 0.
+  int PlacedSpheres();
   /// A fit the cancel poll stopped: Aborted, or at FitTimeLimit an error
   /// "The fit stopped at its Fit Time Limit of T s<where>" and Failed.
   PassOutcome StoppedPass(const std::string& where);
@@ -223,6 +238,7 @@ private:
   int ReferenceFrame = 0;
   bool AutomaticReferenceFrame = false;
   int NumberOfSpheres = 200;
+  double SequencePlacedSpheres = 0.1;
   double ARAPWeight = 0.1;
   double ARAPWeightAfterUpdates = 0.01;
   int MaxIterations = 50;

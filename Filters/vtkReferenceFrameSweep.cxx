@@ -8,6 +8,7 @@
 
 #include "dmat/MedialAxisTransform.h"
 #include "dmat/ReconstructionError.h"
+#include "dmat/Refinement.h"
 #include "dmat/SequenceFitter.h"
 #include "dmat/Threads.h"
 #include "dmat/UnreferencedVertices.h"
@@ -221,7 +222,7 @@ namespace
 {
 /// The properties' errors (empty: none); the same on every rank.
 std::string propertyError(const std::vector<int>& references, std::size_t frames, int stride,
-  int spheres, int rule, int threads)
+  int spheres, double placedFraction, int rule, int threads)
 {
   for (int r : references)
   {
@@ -239,6 +240,11 @@ std::string propertyError(const std::vector<int>& references, std::size_t frames
   if (!sphereError.empty())
   {
     return "NumberOfSpheres: the medial axis transform needs " + sphereError;
+  }
+  if (!(placedFraction >= 0.0 && placedFraction <= 0.5))
+  {
+    return "SequencePlacedSpheres must be a fraction in [0, 0.5] of NumberOfSpheres, got " +
+      std::to_string(placedFraction);
   }
   if (rule != 0 && rule != 1)
   {
@@ -318,7 +324,8 @@ void vtkReferenceFrameSweep::Sweep(vtkInformationVector* outputVector)
   const int rank = controller ? controller->GetLocalProcessId() : 0;
   std::string error = in.error.empty()
     ? propertyError(this->ReferenceFrames, in.frameCount(), this->BaselineStride,
-        this->NumberOfSpheres, this->CorrespondenceRule, this->NumberOfThreads)
+        this->NumberOfSpheres, this->SequencePlacedSpheres, this->CorrespondenceRule,
+        this->NumberOfThreads)
     : in.error;
   // The first rank's verdict is every rank's; then its frames go to all.
   int failed = error.empty() ? 0 : 1;
@@ -391,12 +398,19 @@ void vtkReferenceFrameSweep::Sweep(vtkInformationVector* outputVector)
         else
         {
           // As Deformable Medial Mesh fits it: the reference frame's own
-          // medial axis transform, then the chain of frames.
-          const dmat::MedialMesh reference = dmat::medialAxisTransform(surface, mat).mesh;
-          result.spheres = reference.sphereCount();
-          dmat::SequenceResult fit = dmat::fitSequence(
-            dmat::framesInMemory(in.frames), reference, jobs[j].frame, parameters);
-          result.frames = std::move(fit.frames);
+          // medial axis transform, the chain of frames, and the spheres
+          // placed by the sequence.
+          dmat::RefinementTarget placement;
+          placement.sequencePlacedSpheres =
+            dmat::sequencePlacedSpheres(this->NumberOfSpheres, this->SequencePlacedSpheres);
+          placement.maxSpheres = this->NumberOfSpheres;
+          dmat::MedialAxisParameters referenceMat = mat;
+          referenceMat.targetSpheres = this->NumberOfSpheres - placement.sequencePlacedSpheres;
+          const dmat::MedialMesh reference = dmat::medialAxisTransform(surface, referenceMat).mesh;
+          dmat::RefinedSequence fit = dmat::fitSequenceToTarget(dmat::framesInMemory(in.frames),
+            reference, jobs[j].frame, parameters, placement);
+          result.spheres = fit.reference.sphereCount();
+          result.frames = std::move(fit.fit.frames);
         }
       }
       catch (const std::exception& e)
@@ -515,5 +529,6 @@ void vtkReferenceFrameSweep::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ReferenceFrames: " << this->ReferenceFrames.size() << "\n";
   os << indent << "BaselineStride: " << this->BaselineStride << "\n";
   os << indent << "NumberOfSpheres: " << this->NumberOfSpheres << "\n";
+  os << indent << "SequencePlacedSpheres: " << this->SequencePlacedSpheres << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
 }

@@ -49,6 +49,10 @@ public:
   /// As Deformable Medial Mesh's.
   vtkSetMacro(NumberOfSpheres, int);
   vtkGetMacro(NumberOfSpheres, int);
+  /// As Deformable Medial Mesh's (default 0.1): each reference frame's fit
+  /// places that fraction of its spheres by the sequence; not the baseline's.
+  vtkSetMacro(SequencePlacedSpheres, double);
+  vtkGetMacro(SequencePlacedSpheres, double);
   vtkSetMacro(ARAPWeight, double);
   vtkGetMacro(ARAPWeight, double);
   vtkSetMacro(ARAPWeightAfterUpdates, double);
@@ -93,6 +97,7 @@ private:
   std::vector<int> ReferenceFrames;
   int BaselineStride = 0;
   int NumberOfSpheres = 200;
+  double SequencePlacedSpheres = 0.1;
   double ARAPWeight = 0.1;
   double ARAPWeightAfterUpdates = 0.01;
   int MaxIterations = 50;

@@ -152,6 +152,33 @@
           </PropertyWidgetDecorator>
         </Hints>
       </IntVectorProperty>
+      <DoubleVectorProperty name="SequencePlacedSpheres" label="Sequence Placed Spheres"
+                            command="SetSequencePlacedSpheres" number_of_elements="1"
+                            default_values="0.1" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="0.5" />
+        <Documentation>
+          The fraction of Number Of Spheres placed by the whole sequence rather than the
+          reference frame (dmat-fit --sequence-spheres; default 0.1, 0 to 0.5): the medial axis
+          transform of the reference frame makes the others, the sequence is fitted, and these
+          spheres are split into the cones and slabs that carry the most error over all time
+          steps, in two rounds, each followed by a refit of every time step. The medial mesh
+          keeps one connectivity; a fit takes about three times as long. On the cat's poses
+          from pose 0 this lowered the sequence mean by a quarter and the max by a third; it
+          makes the result far less sensitive to 1e-5 changes of the reference frame. 0: every
+          sphere from the reference frame's medial axis transform. Not used with a given
+          reference medial mesh, nor below 20 spheres.
+        </Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="CompositeDecorator">
+            <Expression type="and">
+              <PropertyWidgetDecorator type="GenericDecorator" mode="enabled_state"
+                                       property="ReferenceMedialMesh" value="null" />
+              <PropertyWidgetDecorator type="GenericDecorator" mode="enabled_state"
+                                       property="ReferenceMedialMeshFileName" value="" />
+            </Expression>
+          </PropertyWidgetDecorator>
+        </Hints>
+      </DoubleVectorProperty>
       <DoubleVectorProperty name="ARAPWeight" label="ARAP Weight" command="SetARAPWeight" number_of_elements="1"
                             default_values="0.1">
         <!-- A text field, not a slider: the useful values span decades. -->
@@ -291,6 +318,7 @@
         <Property name="ReferenceFrame" />
         <Property name="AutomaticReferenceFrame" />
         <Property name="NumberOfSpheres" />
+        <Property name="SequencePlacedSpheres" />
       </PropertyGroup>
       <PropertyGroup label="Fit">
         <Property name="ARAPWeight" />

@@ -61,6 +61,17 @@
           100000.
         </Documentation>
       </IntVectorProperty>
+      <DoubleVectorProperty name="SequencePlacedSpheres" label="Sequence Placed Spheres"
+                            command="SetSequencePlacedSpheres" number_of_elements="1"
+                            default_values="0.1" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="0.5" />
+        <Documentation>
+          As Deformable Medial Mesh's Sequence Placed Spheres (default 0.1): the fraction of each
+          reference frame's spheres placed by the whole sequence after its fit, in two rounds of
+          refits. The baseline's medial meshes are the frames' own transforms at Number Of
+          Spheres. 0: every sphere from the reference frame.
+        </Documentation>
+      </DoubleVectorProperty>
       <DoubleVectorProperty name="ARAPWeight" label="ARAP Weight" command="SetARAPWeight"
                             number_of_elements="1" default_values="0.1">
         <DoubleRangeDomain name="range" min="0.0001" />

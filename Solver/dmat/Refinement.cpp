@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <unordered_set>
@@ -72,10 +73,30 @@ void RefinementTarget::validate() const
     throw std::invalid_argument(
       "the sphere budget must be >= 0 (got " + std::to_string(maxSpheres) + ")");
   }
+  if (sequencePlacedSpheres < 0)
+  {
+    throw std::invalid_argument("the spheres placed by the sequence must be >= 0 (got " +
+      std::to_string(sequencePlacedSpheres) + ")");
+  }
+  if (placementRounds < 1)
+  {
+    throw std::invalid_argument("the placement rounds must be >= 1 (got " +
+      std::to_string(placementRounds) + ")");
+  }
   if (!(batchFraction > 0.0) || !(batchFraction <= 1.0))
   {
     throw std::invalid_argument("the refinement batch fraction must be in (0, 1]");
   }
+}
+
+int sequencePlacedSpheres(int spheres, double fraction)
+{
+  if (!(fraction >= 0.0) || !(fraction <= 0.5))
+  {
+    throw std::invalid_argument("the fraction of spheres placed by the sequence must be in [0, 0.5] (got " +
+      std::to_string(fraction) + ")");
+  }
+  return spheres < 20 ? 0 : static_cast<int>(std::lround(fraction * spheres));
 }
 
 MedialMesh splitEdges(const MedialMesh& mesh, const std::vector<EdgeSplit>& splits)
@@ -258,13 +279,55 @@ EdgeSplit splitNearFootprint(const Primitive& primitive, const Vec3& barycentric
   return split;
 }
 
+namespace
+{
+/// Each carrier's primitive split near the footprint of its worst vertex, in
+/// the frame of that vertex (one split per edge).
+std::vector<EdgeSplit> splitsNearWorstVertices(
+  const FrameSource& frames, const SequenceResult& fit, const std::vector<ErrorCarrier>& carriers)
+{
+  std::vector<EdgeSplit> splits;
+  std::unordered_set<std::uint64_t> taken;
+  std::vector<int> needed;
+  for (const ErrorCarrier& c : carriers)
+  {
+    needed.push_back(c.frame);
+  }
+  std::sort(needed.begin(), needed.end());
+  needed.erase(std::unique(needed.begin(), needed.end()), needed.end());
+  for (int k : needed)
+  {
+    const TriangleSurface surface = frames.load(k);
+    const FrameResult& f = fit.frames[k];
+    for (const ErrorCarrier& c : carriers)
+    {
+      if (c.frame != k)
+      {
+        continue;
+      }
+      const Primitive& p = fit.primitives[c.primitive];
+      const Footprint footprint =
+        primitiveFootprint(surface.vertices[c.vertex], p, f.centers, f.radii);
+      const EdgeSplit split = splitNearFootprint(p, footprint.barycentric);
+      if (taken.insert(edgeKey(split.a, split.b)).second)
+      {
+        splits.push_back(split);
+      }
+    }
+  }
+  return splits;
+}
+} // namespace
+
 RefinedSequence fitSequenceToTarget(const FrameSource& frames, const MedialMesh& reference,
   int referenceFrame, const FitParameters& parameters, const RefinementTarget& target,
   const SequenceCallbacks& callbacks)
 {
   target.validate();
   validateMedialMesh(reference);
-  const int budget = target.maxSpheres > 0 ? target.maxSpheres : 2 * reference.sphereCount();
+  const int budget = target.maxSpheres > 0
+    ? target.maxSpheres
+    : 2 * (reference.sphereCount() + target.sequencePlacedSpheres);
   if (budget < reference.sphereCount())
   {
     throw std::invalid_argument("the sphere budget " + std::to_string(budget) +
@@ -291,7 +354,12 @@ RefinedSequence fitSequenceToTarget(const FrameSource& frames, const MedialMesh&
   FitParameters refitParameters = parameters;
   refitParameters.updatePatience = std::max(parameters.updatePatience, 2);
   out.steps.push_back(stepOf(out.fit, reference.sphereCount(), secondsSince(start)));
-  if (!target.any())
+  // The spheres placed by the sequence come first, in one round, whatever
+  // the target: they are the reference mesh's last spheres (see
+  // RefinementTarget::sequencePlacedSpheres).
+  bool placing = target.sequencePlacedSpheres > 0;
+  int toPlace = target.sequencePlacedSpheres, placementRoundsLeft = target.placementRounds;
+  if (!placing && !target.any())
   {
     out.targetMet = true;
     out.message = "no target";
@@ -299,58 +367,60 @@ RefinedSequence fitSequenceToTarget(const FrameSource& frames, const MedialMesh&
   }
   while (true)
   {
-    const std::vector<int> above = framesAboveTarget(out.fit, target);
+    std::vector<int> above;
+    std::vector<ErrorCarrier> carriers;
     const int spheres = out.reference.sphereCount();
-    if (above.empty())
+    if (placing)
     {
-      out.targetMet = true;
-      out.message = "target met on every frame with " + std::to_string(spheres) + " spheres";
-      return out;
-    }
-    if (spheres >= budget)
-    {
-      out.message = "the sphere budget (" + std::to_string(budget) + ") is reached with " +
-        std::to_string(above.size()) + " of " + std::to_string(out.fit.frames.size()) +
-        " frames above the target (worst mean " + std::to_string(out.steps.back().worstMean) +
-        ", worst max " + std::to_string(out.steps.back().worstMax) + ")";
-      return out;
-    }
-    const int add = std::min(budget - spheres,
-      std::max(1, static_cast<int>(std::lround(target.batchFraction * spheres))));
-    const std::vector<ErrorCarrier> carriers = primitivesCarryingTheError(out.fit, target, add);
-    // Each carrier split near its worst vertex's footprint, in that frame.
-    std::vector<EdgeSplit> splits;
-    std::unordered_set<std::uint64_t> taken;
-    std::vector<int> frameOfCarrier(carriers.size());
-    for (std::size_t c = 0; c < carriers.size(); ++c)
-    {
-      frameOfCarrier[c] = carriers[c].frame;
-    }
-    std::vector<int> needed = frameOfCarrier;
-    std::sort(needed.begin(), needed.end());
-    needed.erase(std::unique(needed.begin(), needed.end()), needed.end());
-    for (int k : needed)
-    {
-      const TriangleSurface surface = frames.load(k);
-      const FrameResult& f = out.fit.frames[k];
-      for (std::size_t c = 0; c < carriers.size(); ++c)
+      // Every vertex's squared error in every frame counts: a target mean
+      // below any frame's mean (primitivesCarryingTheError).
+      RefinementTarget everyError;
+      everyError.meanError = std::numeric_limits<double>::min();
+      // In rounds: a round's spheres go where the error is after the
+      // previous round's refit.
+      const int place = std::min(budget - spheres,
+        (toPlace + placementRoundsLeft - 1) / std::max(1, placementRoundsLeft));
+      if (place > 0)
       {
-        if (frameOfCarrier[c] != k)
-        {
-          continue;
-        }
-        const Primitive& p = out.fit.primitives[carriers[c].primitive];
-        const Footprint footprint =
-          primitiveFootprint(surface.vertices[carriers[c].vertex], p, f.centers, f.radii);
-        const EdgeSplit split = splitNearFootprint(p, footprint.barycentric);
-        if (taken.insert(edgeKey(split.a, split.b)).second)
-        {
-          splits.push_back(split);
-        }
+        carriers = primitivesCarryingTheError(out.fit, everyError, place);
       }
     }
+    else
+    {
+      above = framesAboveTarget(out.fit, target);
+      if (above.empty())
+      {
+        out.targetMet = true;
+        out.message = "target met on every frame with " + std::to_string(spheres) + " spheres";
+        return out;
+      }
+      if (spheres >= budget)
+      {
+        out.message = "the sphere budget (" + std::to_string(budget) + ") is reached with " +
+          std::to_string(above.size()) + " of " + std::to_string(out.fit.frames.size()) +
+          " frames above the target (worst mean " + std::to_string(out.steps.back().worstMean) +
+          ", worst max " + std::to_string(out.steps.back().worstMax) + ")";
+        return out;
+      }
+      const int add = std::min(budget - spheres,
+        std::max(1, static_cast<int>(std::lround(target.batchFraction * spheres))));
+      carriers = primitivesCarryingTheError(out.fit, target, add);
+    }
+    const std::vector<EdgeSplit> splits = splitsNearWorstVertices(frames, out.fit, carriers);
     if (splits.empty())
     {
+      if (placing)
+      {
+        // Nothing to split (lone spheres only): the target, if any, next.
+        placing = false;
+        if (!target.any())
+        {
+          out.targetMet = true;
+          out.message = "no target";
+          return out;
+        }
+        continue;
+      }
       out.message = "no cone or slab carries the error above the target: not refined further";
       return out;
     }
@@ -367,7 +437,9 @@ RefinedSequence fitSequenceToTarget(const FrameSource& frames, const MedialMesh&
     const TriangleSurface referenceSurface = frames.load(referenceFrame);
     SequenceFit fit(refined, referenceSurface, referenceFrame, frames.frameCount,
       refitParameters, frames.names);
-    std::vector<char> refit(out.fit.frames.size(), target.refitEveryFrame ? 1 : 0);
+    // The placement round refits every frame (there is no target to be
+    // within yet).
+    std::vector<char> refit(out.fit.frames.size(), placing || target.refitEveryFrame ? 1 : 0);
     for (int k : above)
     {
       refit[k] = 1;
@@ -402,6 +474,18 @@ RefinedSequence fitSequenceToTarget(const FrameSource& frames, const MedialMesh&
     // new spheres' rest positions are where the fit put them.
     base = fittedMedialMesh(refined, out.fit.frames[referenceFrame]);
     out.steps.push_back(stepOf(out.fit, refined.sphereCount(), secondsSince(start)));
+    if (placing)
+    {
+      toPlace -= refined.sphereCount() - spheres;
+      out.placedSpheres += refined.sphereCount() - spheres;
+      placing = --placementRoundsLeft > 0 && toPlace > 0;
+      if (!placing && !target.any())
+      {
+        out.targetMet = true;
+        out.message = "no target";
+        return out;
+      }
+    }
   }
 }
 } // namespace dmat

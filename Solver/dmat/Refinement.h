@@ -35,11 +35,27 @@ struct RefinementTarget
   /// above the target are refitted, the others keep their fit with the new
   /// spheres on their edges (the same envelope and errors).
   bool refitEveryFrame = false;
+  /// Spheres placed by the sequence, before any target (0: none): the first
+  /// refinement splits this many of the primitives carrying the most squared
+  /// error over every frame, in one round, and refits every frame. With a
+  /// reference medial mesh of N - K spheres from the reference frame alone,
+  /// K placed so make the N spheres cover the sequence, not one frame (see
+  /// sequencePlacedSpheres()). Within the budget.
+  int sequencePlacedSpheres = 0;
+  /// In this many rounds (each a refit of every frame), each round's
+  /// spheres where the error is after the previous round.
+  int placementRounds = 2;
 
   /// Throws std::invalid_argument naming the offending value.
   void validate() const;
   bool any() const { return maxError > 0.0 || meanError > 0.0; }
 };
+
+/// The spheres of a reference medial mesh of `spheres` to place by the
+/// sequence (RefinementTarget::sequencePlacedSpheres): round(fraction *
+/// spheres), 0 below 20 spheres (a coarse mesh's spheres are its shape).
+/// Throws std::invalid_argument for a fraction outside [0, 0.5].
+int sequencePlacedSpheres(int spheres, double fraction);
 
 /// One line of the spheres-against-error table.
 struct RefinementStep
@@ -55,6 +71,7 @@ struct RefinedSequence
   MedialMesh reference; ///< the refined reference medial mesh
   SequenceResult fit;   ///< the fit of `reference`
   std::vector<RefinementStep> steps; ///< the first is the unrefined fit
+  int placedSpheres = 0; ///< of RefinementTarget::sequencePlacedSpheres, those placed
   bool targetMet = false;
   /// Why the refinement stopped ("target met", or the budget and the
   /// frames still above the target).

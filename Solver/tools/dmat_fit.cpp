@@ -40,6 +40,11 @@ const char* const kUsage =
   "  --frames F...          OBJ frames in order (same vertices and faces in each)\n"
   "  --frames-dir DIR       every .obj in DIR, ordered by the digits in their names\n"
   "  --spheres N            spheres of the computed reference medial mesh (default 200)\n"
+  "  --sequence-spheres F   the fraction of those N spheres placed by the sequence\n"
+  "                         (default 0.1; 0: all N from the reference frame): the reference\n"
+  "                         frame's medial axis transform with N - round(F N) spheres, a fit,\n"
+  "                         then the rest split in where the error of all frames is, and a\n"
+  "                         refit (none below 20 spheres)\n"
   "  --reference-frame K    0-based reference frame (default 0), or 'auto': the most\n"
   "                         extended pose (largest principal-axes box diagonal)\n"
   "  --arap-weight W        ARAP weight w of Eq. (8), > 0, with the reference frame's\n"
@@ -77,6 +82,8 @@ struct Options
   std::string medial;
   int spheres = 200;
   bool spheresGiven = false;
+  double sequenceFraction = 0.1; ///< --sequence-spheres
+  bool sequenceFractionGiven = false;
   std::string out;
   int referenceFrame = 0;
   bool referenceAuto = false; ///< --reference-frame auto
@@ -335,6 +342,11 @@ Options parseOptions(int argc, char** argv)
       o.spheres = parseInteger(arg, value(i));
       o.spheresGiven = true;
     }
+    else if (arg == "--sequence-spheres")
+    {
+      o.sequenceFraction = parseNumber(arg, value(i));
+      o.sequenceFractionGiven = true;
+    }
     else if (arg == "--reference-frame")
     {
       const std::string k = value(i);
@@ -369,6 +381,15 @@ Options parseOptions(int argc, char** argv)
   if (!o.medial.empty() && o.spheresGiven)
   {
     usageError("give --medial or --spheres, not both");
+  }
+  if (!o.medial.empty() && o.sequenceFractionGiven)
+  {
+    usageError("--sequence-spheres places spheres of the computed reference medial mesh: give "
+               "--spheres, not --medial");
+  }
+  if (!(o.sequenceFraction >= 0.0) || !(o.sequenceFraction <= 0.5))
+  {
+    usageError("--sequence-spheres must be in [0, 0.5]");
   }
   if (!dmat::targetSpheresError(o.spheres).empty())
   {
@@ -523,8 +544,14 @@ void printReport(const Options& o, int frameCount, const dmat::RefinedSequence& 
                 "carried reference mesh: stage 2 ran away or a sphere left the frame)\n",
       restarted);
   }
-  if (o.target.any())
+  if (refined.steps.size() > 1)
   {
+    if (refined.placedSpheres > 0)
+    {
+      std::printf("spheres placed by the sequence: %d of %d (the reference frame's medial axis "
+                  "transform had %d)\n",
+        refined.placedSpheres, o.spheres, refined.steps[0].spheres);
+    }
     std::printf("refinement (errors: fractions of the diagonal, over the frames):\n");
     std::printf("%8s %12s %12s %12s %12s %9s\n", "spheres", "mean avg", "mean worst",
       "max avg", "max worst", "fit_s");
@@ -601,7 +628,14 @@ int run(int argc, char** argv)
     }
     const auto t0 = Clock::now();
     dmat::MedialAxisParameters mat;
-    mat.targetSpheres = o.spheres;
+    // The last spheres are placed by the sequence (the refinement's first
+    // round); the budget of a target counts from all N.
+    o.target.sequencePlacedSpheres = dmat::sequencePlacedSpheres(o.spheres, o.sequenceFraction);
+    if (o.target.maxSpheres == 0)
+    {
+      o.target.maxSpheres = 2 * o.spheres;
+    }
+    mat.targetSpheres = o.spheres - o.target.sequencePlacedSpheres;
     dmat::MedialMesh m = dmat::medialAxisTransform(*referenceSurface, mat).mesh;
     matSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
     return m;

@@ -23,7 +23,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE = os.path.normpath(os.path.join(HERE, "..", ".."))
 BIN = os.path.join(os.environ.get("DMAT_BINARY_DIR", os.path.join(SOURCE, "build")), "bin")
 SHARED = os.environ.get("DMAT_SHARED_DATA_DIR", os.path.join(SOURCE, "..", "shared", "data"))
-ROW = re.compile(r"^\s+(\d+)\s+([0-9.]+e[+-]\d+)\s+([0-9.]+e[+-]\d+)\s+([0-9.]+e[+-]\d+)")
+ROW = re.compile(r"^\s+(\d+)\s+([0-9.]+e[+-]\d+)\s+([0-9.]+e[+-]\d+)\s+([0-9.]+e[+-]\d+)"
+                 r".*\s(?:kept|dropped)\s")  # the frame table, not the refinement table
 
 
 def numbered(folder):

@@ -31,7 +31,7 @@ def fit(frames, reference, means_out=None):
     diagonal = float(re.search(r"bounding-box diagonal ([0-9.eE+-]+)", out).group(1))
     chosen = int(re.search(r"reference frame (\d+),", out).group(1))
     means = [float(line.split()[1]) for line in out.splitlines()
-             if re.match(r"^\s+\d+\s+[0-9.]+e[+-]\d+", line)]
+             if re.match(r"^\s+\d+\s+[0-9.]+e[+-]\d+.*\s(kept|dropped)\s", line)]
     assert len(means) == len(frames), (len(means), len(frames))
     auto = re.search(r"automatic reference frame: (\d+)", out)
     if reference == "auto":

@@ -161,6 +161,10 @@ TEST(DmatFitCli, BadArgumentsGiveAOneLineErrorAndANonZeroExit)
     {"--frames-dir " + dir + " --medial", "--medial expects a value"},
     {"--frames-dir " + dir + ma + " --threads -1", "--threads must be 0 (all cores) or positive"},
     {"--frames-dir " + dir + ma + " --threads two", "--threads expects an integer"},
+    {"--frames-dir " + dir + ma + " --sequence-spheres 0.1",
+      "--sequence-spheres places spheres of the computed reference medial mesh"},
+    {"--frames-dir " + dir + " --sequence-spheres 0.6", "--sequence-spheres must be in [0, 0.5]"},
+    {"--frames-dir " + dir + " --sequence-spheres x", "--sequence-spheres expects a number"},
   };
   for (const auto& [arguments, phrase] : cases)
   {
@@ -182,6 +186,38 @@ TEST(DmatFitCli, WithoutAReferenceMeshItComputesOneOnTheReferenceFrame)
   EXPECT_NE(run.output.find("time_medial_axis_s "), std::string::npos);
   const MedialMesh first = readMaFile(dir + "/out/frame_0000.ma");
   EXPECT_EQ(first.sphereCount(), 6);
+  EXPECT_FALSE(contains(run.output, "placed by the sequence")) << run.output; // none below 20
+}
+
+// The last tenth of the spheres is placed by the sequence (its two rounds in
+// the refinement table); --sequence-spheres 0 makes all of them on the
+// reference frame. Both have the asked-for spheres in every frame.
+TEST(DmatFitCli, ATenthOfTheSpheresIsPlacedByTheSequence)
+{
+  const dmat_test::TempDir tmp("cli-placed");
+  const std::string dir = tmp.path();
+  std::string frames = " --frames";
+  for (const char* k : {"00", "05", "11"})
+  {
+    frames += " " + std::string(DMAT_SOURCE_DIR) + "/Data/bending-tube/tube_" + k + ".obj";
+  }
+  const ToolRun placed = runFit(frames + " --spheres 30 --out " + dir + "/placed");
+  ASSERT_EQ(placed.status, 0) << placed.output;
+  EXPECT_TRUE(contains(placed.output,
+    "spheres placed by the sequence: 3 of 30 (the reference frame's medial axis transform had 27)"))
+    << placed.output;
+  EXPECT_TRUE(contains(placed.output, "refinement: no target")) << placed.output;
+  const ToolRun all = runFit(frames + " --spheres 30 --sequence-spheres 0 --out " + dir + "/all");
+  ASSERT_EQ(all.status, 0) << all.output;
+  EXPECT_FALSE(contains(all.output, "placed by the sequence")) << all.output;
+  for (const char* out : {"/placed/frame_", "/all/frame_"})
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      EXPECT_EQ(readMaFile(dir + out + "000" + std::to_string(k) + ".ma").sphereCount(), 30)
+        << out << k;
+    }
+  }
 }
 
 // Issue 11 item 4: `--out --quiet` made a folder named "--quiet".

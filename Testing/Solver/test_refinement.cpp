@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <random>
 #include <string>
@@ -219,4 +220,126 @@ TEST(Refinement, AnUnreachableTargetStopsAtTheBudgetAndSaysSo)
   EXPECT_THROW(
     fitSequenceToTarget(framesInMemory(frames), reference, 0, FitParameters{}, bad),
     std::invalid_argument);
+}
+
+// The spheres placed by the sequence (issue 14, item 6): from a reference
+// medial mesh of N - K spheres, K more split in where the fit's squared error
+// over every frame is, in rounds, each a refit of every frame.
+TEST(Refinement, SpheresPlacedBySequenceGoWhereTheSequencesErrorIs)
+{
+  const std::vector<TriangleSurface> frames = tubeFrames();
+  const MedialMesh reference = tubeReference();
+  RefinementTarget placement;
+  placement.sequencePlacedSpheres = 6;
+  const RefinedSequence r =
+    fitSequenceToTarget(framesInMemory(frames), reference, 0, FitParameters{}, placement);
+  const SequenceResult start = fitSequence(framesInMemory(frames), reference, 0, FitParameters{});
+  EXPECT_EQ(r.placedSpheres, 6);
+  EXPECT_EQ(r.reference.sphereCount(), reference.sphereCount() + 6);
+  // Two rounds: the first splits both cones of the 3-sphere mesh (the
+  // most it can), the second the rest.
+  ASSERT_EQ(r.steps.size(), 1u + placement.placementRounds);
+  EXPECT_GT(r.steps[1].spheres, reference.sphereCount());
+  EXPECT_LT(r.steps[1].spheres, reference.sphereCount() + 6);
+  EXPECT_TRUE(r.targetMet);
+  EXPECT_EQ(r.message, "no target");
+  EXPECT_NO_THROW(validateMedialMesh(r.reference));
+
+  // One sphere in one round goes onto the cone with the most squared error
+  // of the vertices nearest it, over every frame (brute force over the start
+  // fit): the new sphere (index 3) is joined to both of its spheres.
+  RefinementTarget one;
+  one.sequencePlacedSpheres = 1;
+  one.placementRounds = 1;
+  const RefinedSequence single =
+    fitSequenceToTarget(framesInMemory(frames), reference, 0, FitParameters{}, one);
+  ASSERT_EQ(single.reference.sphereCount(), 4);
+  const std::vector<Primitive> primitives = medialPrimitives(reference);
+  std::vector<double> score(primitives.size(), 0.0);
+  for (const FrameResult& f : start.frames)
+  {
+    for (std::size_t i = 0; i < f.vertexErrors.size(); ++i)
+    {
+      score[f.vertexPrimitives[i]] += f.vertexErrors[i] * f.vertexErrors[i];
+    }
+  }
+  int top = -1;
+  for (std::size_t j = 0; j < primitives.size(); ++j)
+  {
+    if (primitives[j].size >= 2 && (top < 0 || score[j] > score[top]))
+    {
+      top = static_cast<int>(j);
+    }
+  }
+  ASSERT_GE(top, 0);
+  int joined = 0;
+  for (const Edge& e : allEdges(single.reference))
+  {
+    const int other = e[0] == 3 ? e[1] : e[1] == 3 ? e[0] : -1;
+    for (int s = 0; s < primitives[top].size && other >= 0; ++s)
+    {
+      joined += primitives[top].spheres[s] == other;
+    }
+  }
+  EXPECT_EQ(joined, 2) << "the new sphere is not on the top carrier " << top;
+
+  // One connectivity in every frame; each frame's fit no worse than before
+  // (a refit starts from the previous fit with the same envelope), and the
+  // sequence's squared error lower.
+  double before = 0.0, after = 0.0;
+  ASSERT_EQ(r.fit.frames.size(), frames.size());
+  for (std::size_t k = 0; k < frames.size(); ++k)
+  {
+    const FrameResult& f = r.fit.frames[k];
+    ASSERT_EQ(static_cast<int>(f.centers.size()), r.reference.sphereCount());
+    EXPECT_FALSE(f.notRefitted) << "frame " << k; // the placement refits every frame
+    EXPECT_LE(f.errors.rms, start.frames[k].errors.rms * (1.0 + 1e-9)) << "frame " << k;
+    before += start.frames[k].errors.rms * start.frames[k].errors.rms;
+    after += f.errors.rms * f.errors.rms;
+  }
+  std::printf("[ info     ] tube from 3 spheres, 6 placed: sum of frames' rms^2 %.4e -> %.4e\n",
+    before, after);
+  EXPECT_LT(after, 0.8 * before);
+}
+
+TEST(Refinement, SpheresPlacedBySequenceStayWithinTheBudgetAndComeBeforeATarget)
+{
+  const std::vector<TriangleSurface> frames = tubeFrames();
+  const MedialMesh reference = tubeReference();
+  RefinementTarget small;
+  small.sequencePlacedSpheres = 6;
+  small.maxSpheres = 4;
+  const RefinedSequence budgeted =
+    fitSequenceToTarget(framesInMemory(frames), reference, 0, FitParameters{}, small);
+  EXPECT_EQ(budgeted.placedSpheres, 1);
+  EXPECT_EQ(budgeted.reference.sphereCount(), 4);
+
+  // Placed first, then refined to the target: the spheres are at least the
+  // placed ones, and the target is met.
+  RefinementTarget both;
+  both.sequencePlacedSpheres = 2;
+  both.placementRounds = 1;
+  both.maxError = 1e-2;
+  both.maxSpheres = 16;
+  const RefinedSequence r =
+    fitSequenceToTarget(framesInMemory(frames), reference, 0, FitParameters{}, both);
+  EXPECT_EQ(r.placedSpheres, 2);
+  ASSERT_GE(r.steps.size(), 2u);
+  EXPECT_EQ(r.steps[1].spheres, 5);
+  EXPECT_TRUE(r.targetMet) << r.message;
+  EXPECT_LE(worstMax(r.fit), both.maxError);
+
+  EXPECT_EQ(sequencePlacedSpheres(200, 0.1), 20);
+  EXPECT_EQ(sequencePlacedSpheres(25, 0.1), 3); // round(2.5) away from zero
+  EXPECT_EQ(sequencePlacedSpheres(19, 0.5), 0); // a coarse mesh's spheres are its shape
+  EXPECT_EQ(sequencePlacedSpheres(200, 0.0), 0);
+  EXPECT_THROW(sequencePlacedSpheres(200, 0.6), std::invalid_argument);
+  EXPECT_THROW(sequencePlacedSpheres(200, -0.1), std::invalid_argument);
+  EXPECT_THROW(sequencePlacedSpheres(200, std::nan("")), std::invalid_argument);
+  RefinementTarget bad;
+  bad.sequencePlacedSpheres = -1;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+  bad.sequencePlacedSpheres = 2;
+  bad.placementRounds = 0;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
 }

@@ -44,6 +44,7 @@ def options_of_fit(fit, options):
     its reference medial mesh, which ties the study to its reference frame).
     Returns the reference medial mesh proxy or None."""
     options.spheres = fit.NumberOfSpheres
+    options.sequence_spheres = fit.SequencePlacedSpheres
     options.arap_weight = fit.ARAPWeight
     options.update_arap_weight = fit.ARAPWeightAfterUpdates
     options.max_iterations = fit.MaxIterations

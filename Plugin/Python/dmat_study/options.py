@@ -20,6 +20,7 @@ CORRESPONDENCES = ("squared", "signed")  # CorrespondenceRule 0 and 1, as dmat-f
 # option attribute, command-line flag, DeformableMedialMesh property
 FIT_PARAMETERS = (
     ("spheres", "--spheres", "NumberOfSpheres"),
+    ("sequence_spheres", "--sequence-spheres", "SequencePlacedSpheres"),
     ("arap_weight", "--arap-weight", "ARAPWeight"),
     ("update_arap_weight", "--update-arap-weight", "ARAPWeightAfterUpdates"),
     ("max_iterations", "--max-iterations", "MaxIterations"),
@@ -53,6 +54,10 @@ def build_parser():
                    "clamped to the last one, with a message), or 'all' for every frame")
     p.add_argument("--spheres", type=int, help="spheres of the medial mesh built on each "
                    "reference frame (the filter's NumberOfSpheres; default 200)")
+    p.add_argument("--sequence-spheres", type=float, metavar="F",
+                   help="the fraction of those spheres placed by the whole sequence after the "
+                   "fit (the filter's SequencePlacedSpheres, dmat-fit --sequence-spheres; "
+                   "default 0.1, 0: all from the reference frame)")
     p.add_argument("--medial", metavar="REF.ma",
                    help="the reference medial mesh (instead of building one); made on the one "
                    "reference frame given")
@@ -122,6 +127,7 @@ class Options:
         self.inputs = []
         self.references = None          # list of ints, 'all' or None (default)
         self.spheres = None
+        self.sequence_spheres = None
         self.medial = None
         self.arap_weight = None
         self.update_arap_weight = None
@@ -146,7 +152,7 @@ class Options:
     def from_args(cls, a):
         return cls(inputs=list(a.inputs),
                    references=parse_frames(a.reference_frames, "--reference-frames", True),
-                   spheres=a.spheres, medial=a.medial, arap_weight=a.arap_weight,
+                   spheres=a.spheres, sequence_spheres=a.sequence_spheres, medial=a.medial, arap_weight=a.arap_weight,
                    update_arap_weight=a.update_arap_weight,
                    max_iterations=a.max_iterations, tolerance=a.tolerance,
                    optimize_radii=not a.no_radii, correspondence=a.correspondence, out=a.out,
