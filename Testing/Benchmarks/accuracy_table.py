@@ -3,9 +3,11 @@ per-frame baseline, on horse-gallop and cat-poses (when ../shared/data is
 there), Data/creature, Data/creature-curl and Data/bending-tube. A benchmark, not a test: it
 prints numbers and times.
 
-For each sequence and reference frame: `dmat-fit --spheres N` (this fit) and
-`dmat-fit --spheres N --footprint-updates 0 --arap-weight 1` (the appendix's
-fit), against the better per frame of `dmat-mat --spheres N` of that frame and,
+For each sequence and reference frame: `dmat-fit --spheres N` (this fit),
+`dmat-fit --spheres N --sequence-spheres 0` (every sphere from the reference
+frame's medial axis transform, none placed by the sequence) and `dmat-fit
+--spheres N --footprint-updates 0 --arap-weight 1 --sequence-spheres 0` (the
+appendix's fit), against the better per frame of `dmat-mat --spheres N` of that frame and,
 for the cat, Q-MAT's mesh of that pose (`dmat-mat --evaluate`). Every error is
 converted to the reference frame's bounding-box diagonal.
 
@@ -119,7 +121,7 @@ def main():
         if "horse" in wanted and os.path.isdir(horse):
             sequences.append(("horse-gallop", numbered(horse), [0, "auto"], None))
         if "cat" in wanted and os.path.isdir(cat):
-            sequences.append(("cat-poses", numbered(cat), [0, "auto"],
+            sequences.append(("cat-poses", numbered(cat), [0, 3, "auto"],
                               os.path.join(SHARED, "medial", "cat-poses_qmat_n200")))
         for data in ("creature", "creature-curl"):
             if data.replace("creature-", "") in wanted:
@@ -146,8 +148,13 @@ def main():
                 report(label, "this fit", errors, base, d, drops, seconds)
                 if reference != "auto":
                     errors, _, drops, seconds = fit(
+                        frames, reference, args.spheres, ["--sequence-spheres", "0"])
+                    report(label, "all spheres from the reference frame", errors, base, d,
+                           drops, seconds)
+                    errors, _, drops, seconds = fit(
                         frames, reference, args.spheres,
-                        ["--footprint-updates", "0", "--arap-weight", "1"])
+                        ["--footprint-updates", "0", "--arap-weight", "1",
+                         "--sequence-spheres", "0"])
                     report(label, "appendix", errors, base, d, drops, seconds)
                 n = len(base)
                 print("| %s | baseline | %.3e | %.3e | | | | %.1f s |" % (

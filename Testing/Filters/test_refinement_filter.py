@@ -5,7 +5,9 @@ every frame's spheres) and the same frame errors, the target met on every
 frame, one connectivity over the time steps, the spheres-against-error table
 (field data of Frame Errors) equal to dmat-fit's, scrubbing without a refit; a
 budget too small stops with a warning that says so; bad values are errors
-that name the property.
+that name the property. The spheres placed by the sequence
+(SequencePlacedSpheres, with a computed reference) give dmat-fit's frame
+errors and say so in Reference In Use.
 
     pvpython test_refinement_filter.py
 """
@@ -141,7 +143,38 @@ def main():
     assert sm.Fetch(fit, idx=2).GetFieldData().GetArray("RefinementSpheres") is None
     fit.UpdatePropertyInformation()
     assert "refined" not in fit.GetProperty("ReferenceInUse").GetElement(0)
-    for proxy in (fit, ma, reader):
+
+    print("== spheres placed by the sequence (SequencePlacedSpheres) against dmat-fit", flush=True)
+    placed = DeformableMedialMesh(Input=reader, NumberOfSpheres=30)
+    text = t.captured_update(placed, steps[4])
+    assert "ERROR" not in text and "Warning" not in text, text
+    placed.UpdatePropertyInformation()
+    in_use = placed.GetProperty("ReferenceInUse").GetElement(0)
+    assert "(27 spheres)" in in_use and "3 of 30 spheres placed by the sequence" in in_use, in_use
+    assert sm.Fetch(placed, idx=0).GetNumberOfPoints() == 30
+    with tempfile.TemporaryDirectory() as out:
+        subprocess.run([DMAT_FIT, "--frames", *frames, "--spheres", "30", "--out", out, "--quiet"],
+                       check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        with open(os.path.join(out, "errors.csv")) as f:
+            rows = list(csv.DictReader(f))
+    table = sm.Fetch(placed, idx=2)
+    means = [table.GetColumnByName("MeanError").GetValue(k) for k in range(table.GetNumberOfRows())]
+    assert len(means) == len(rows) == len(frames), (len(means), len(rows))
+    assert all(close(m, float(r["mean"]), 1e-6) for m, r in zip(means, rows)), (means, rows)
+    print("   Reference In Use: %s; frame means equal to dmat-fit --spheres 30" % in_use)
+    placed.SequencePlacedSpheres = 0.7
+    text = t.captured_update(placed, steps[0])
+    assert "SequencePlacedSpheres must be a fraction in [0, 0.5] of NumberOfSpheres, got 0.7" in text, text
+    assert sm.Fetch(placed, idx=2).GetNumberOfRows() == 0
+    placed.SequencePlacedSpheres = 0.0
+    text = t.captured_update(placed, steps[0])
+    assert "ERROR" not in text, text
+    placed.UpdatePropertyInformation()
+    in_use = placed.GetProperty("ReferenceInUse").GetElement(0)
+    assert "(30 spheres)" in in_use and "placed" not in in_use, in_use
+    assert sm.Fetch(placed, idx=0).GetNumberOfPoints() == 30
+    print("   0.7: an error naming the property; 0: all 30 from the reference frame")
+    for proxy in (placed, fit, ma, reader):
         Delete(proxy)
     print("test_refinement_filter: passed")
     return 0

@@ -76,6 +76,8 @@ def main():
              "at least 2")
         case("arap weight below the range", [tube, "--arap-weight", "0"], 2,
              "--arap-weight 0", "ARAPWeight", "at least 0.0001")
+        case("sequence spheres above the range", [tube, "--sequence-spheres", "0.7"], 2,
+             "--sequence-spheres 0.7", "SequencePlacedSpheres", "in [0.0, 0.5]")
         case("a value that starts with --", [tube], 2, "--out '--quiet'", "starts with --",
              out="--quiet")
         # An OBJ without digits in its name among numbered frames: no place in the order.
