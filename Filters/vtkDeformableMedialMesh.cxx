@@ -12,6 +12,7 @@
 #include "dmat/Cancellation.h"
 #include "dmat/MedialAxisTransform.h"
 #include "dmat/Refinement.h"
+#include "dmat/SequencePlacement.h"
 #include "dmat/SequenceFitter.h"
 #include "dmat/Threads.h"
 
@@ -111,6 +112,10 @@ struct FitPasses
   /// survey passes (one over every time step, in `order`) measure each
   /// frame's extent, then the frame chosen.
   int referenceFrame = 0;
+  /// The spheres the sequence places (SequencePlacedSpheres), as the
+  /// reference frame's pass decided (0 where the smaller transform lost a
+  /// part of the shape).
+  int placedSpheres = 0;
   std::vector<double> extents; ///< of the frames surveyed so far
   bool distributionChecked = false; ///< the one MPI reduction of a fit is done
   /// The surface is split over the MPI ranks: every pass gathers it whole on
@@ -452,8 +457,10 @@ std::string sphereCount(const dmat::MedialMesh& mesh)
 /// that the medial axis transform of the reference frame's surface.
 dmat::MedialMesh referenceMedialMesh(vtkPolyData* referenceInput, const std::string& fileName,
   const dmat::TriangleSurface& referenceSurface, int referenceFrame, int numberOfSpheres,
-  const std::function<bool()>& cancelled, std::string& inUse)
+  double placedFraction, const std::function<bool()>& cancelled, std::string& inUse,
+  int& placedSpheres)
 {
+  placedSpheres = 0;
   if (referenceInput)
   {
     dmat::MedialMesh mesh;
@@ -479,9 +486,22 @@ dmat::MedialMesh referenceMedialMesh(vtkPolyData* referenceInput, const std::str
   {
     throw std::invalid_argument("NumberOfSpheres: the medial axis transform needs " + spheres);
   }
-  dmat::MedialMesh mesh = dmat::medialAxisTransform(referenceSurface, mat, cancelled).mesh;
+  // The spheres placed by the sequence are split in after the fit
+  // (FitToTarget); the transform makes the others.
+  dmat::PlacementReference placement =
+    dmat::placementReference(referenceSurface, mat, placedFraction, cancelled);
+  placedSpheres = placement.placedSpheres;
+  dmat::MedialMesh mesh = std::move(placement.mesh);
   inUse = "computed on time step " + std::to_string(referenceFrame) +
     " by the medial axis transform (" + sphereCount(mesh) + ")";
+  if (placement.lostPart)
+  {
+    char ratio[32];
+    std::snprintf(ratio, sizeof ratio, "%.2f", placement.reducedError / placement.fullError);
+    inUse += "; none placed by the sequence: the transform with " +
+      std::to_string(numberOfSpheres - dmat::sequencePlacedSpheres(numberOfSpheres, placedFraction)) +
+      " spheres lost a part of the shape (mean error " + ratio + "x)";
+  }
   return mesh;
 }
 
@@ -615,11 +635,10 @@ vtkDeformableMedialMesh::PassOutcome vtkDeformableMedialMesh::FitSurface(
     if (passes.next == 0)
     {
       // The reference frame's pass sets the fit up.
-      // The spheres placed by the sequence are split in after the fit
-      // (FitToTarget); the transform makes the others.
       passes.reference = referenceMedialMesh(referenceInput,
-        this->ReferenceMedialMeshFileName, surface, passes.referenceFrame,
-        this->NumberOfSpheres - this->PlacedSpheres(), cancelled, this->ReferenceInUse);
+        this->ReferenceMedialMeshFileName, surface, passes.referenceFrame, this->NumberOfSpheres,
+        this->PlacedSpheres() > 0 ? this->SequencePlacedSpheres : 0.0, cancelled,
+        this->ReferenceInUse, passes.placedSpheres);
       if (this->AutomaticReferenceFrame)
       {
         this->ReferenceInUse += "; time step " + std::to_string(passes.referenceFrame) +
@@ -799,7 +818,7 @@ vtkDeformableMedialMesh::PassOutcome vtkDeformableMedialMesh::FitToTarget()
   dmat::RefinementTarget target;
   target.maxError = this->TargetError;
   target.meanError = this->TargetMeanError;
-  target.sequencePlacedSpheres = this->PlacedSpheres();
+  target.sequencePlacedSpheres = passes.placedSpheres;
   // The budget counts from all NumberOfSpheres (0: twice those).
   target.maxSpheres = this->MaximumNumberOfSpheres == 0 && target.sequencePlacedSpheres > 0
     ? 2 * this->NumberOfSpheres

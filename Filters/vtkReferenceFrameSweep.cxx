@@ -9,6 +9,7 @@
 #include "dmat/MedialAxisTransform.h"
 #include "dmat/ReconstructionError.h"
 #include "dmat/Refinement.h"
+#include "dmat/SequencePlacement.h"
 #include "dmat/SequenceFitter.h"
 #include "dmat/Threads.h"
 #include "dmat/UnreferencedVertices.h"
@@ -400,15 +401,13 @@ void vtkReferenceFrameSweep::Sweep(vtkInformationVector* outputVector)
           // As Deformable Medial Mesh fits it: the reference frame's own
           // medial axis transform, the chain of frames, and the spheres
           // placed by the sequence.
+          const dmat::PlacementReference reference =
+            dmat::placementReference(surface, mat, this->SequencePlacedSpheres);
           dmat::RefinementTarget placement;
-          placement.sequencePlacedSpheres =
-            dmat::sequencePlacedSpheres(this->NumberOfSpheres, this->SequencePlacedSpheres);
+          placement.sequencePlacedSpheres = reference.placedSpheres;
           placement.maxSpheres = this->NumberOfSpheres;
-          dmat::MedialAxisParameters referenceMat = mat;
-          referenceMat.targetSpheres = this->NumberOfSpheres - placement.sequencePlacedSpheres;
-          const dmat::MedialMesh reference = dmat::medialAxisTransform(surface, referenceMat).mesh;
           dmat::RefinedSequence fit = dmat::fitSequenceToTarget(dmat::framesInMemory(in.frames),
-            reference, jobs[j].frame, parameters, placement);
+            reference.mesh, jobs[j].frame, parameters, placement);
           result.spheres = fit.reference.sphereCount();
           result.frames = std::move(fit.fit.frames);
         }

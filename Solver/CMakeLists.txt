@@ -21,6 +21,7 @@ add_library(dmat_solver STATIC
   dmat/SphereTransfer.cpp
   dmat/ReferenceFrameChoice.cpp
   dmat/Refinement.cpp
+  dmat/SequencePlacement.cpp
   dmat/FitParameters.cpp
   dmat/FrameFitter.cpp
   dmat/ReconstructionError.cpp

@@ -6,6 +6,7 @@
 #include "dmat/ObjFile.h"
 #include "dmat/ReferenceFrameChoice.h"
 #include "dmat/Refinement.h"
+#include "dmat/SequencePlacement.h"
 #include "dmat/SequenceFitter.h"
 #include "dmat/Threads.h"
 #include "dmat/UnreferencedVertices.h"
@@ -629,14 +630,25 @@ int run(int argc, char** argv)
     const auto t0 = Clock::now();
     dmat::MedialAxisParameters mat;
     // The last spheres are placed by the sequence (the refinement's first
-    // round); the budget of a target counts from all N.
-    o.target.sequencePlacedSpheres = dmat::sequencePlacedSpheres(o.spheres, o.sequenceFraction);
+    // rounds); the budget of a target counts from all N.
+    mat.targetSpheres = o.spheres;
+    dmat::PlacementReference placement =
+      dmat::placementReference(*referenceSurface, mat, o.sequenceFraction);
+    o.target.sequencePlacedSpheres = placement.placedSpheres;
     if (o.target.maxSpheres == 0)
     {
       o.target.maxSpheres = 2 * o.spheres;
     }
-    mat.targetSpheres = o.spheres - o.target.sequencePlacedSpheres;
-    dmat::MedialMesh m = dmat::medialAxisTransform(*referenceSurface, mat).mesh;
+    if (placement.lostPart && !o.quiet)
+    {
+      std::printf("spheres placed by the sequence: none: the %d-sphere medial axis transform "
+                  "lost a part of the shape (mean error %.4e, %.2fx the %d-sphere one's %.4e); "
+                  "all %d from the reference frame\n",
+        o.spheres - dmat::sequencePlacedSpheres(o.spheres, o.sequenceFraction),
+        placement.reducedError, placement.reducedError / placement.fullError, o.spheres,
+        placement.fullError, o.spheres);
+    }
+    dmat::MedialMesh m = std::move(placement.mesh);
     matSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
     return m;
   }();

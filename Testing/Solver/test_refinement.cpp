@@ -10,6 +10,7 @@
 #include "dmat/ReconstructionError.h"
 #include "dmat/Refinement.h"
 #include "dmat/SequenceFitter.h"
+#include "dmat/SequencePlacement.h"
 
 #include <gtest/gtest.h>
 
@@ -342,4 +343,41 @@ TEST(Refinement, SpheresPlacedBySequenceStayWithinTheBudgetAndComeBeforeATarget)
   bad.sequencePlacedSpheres = 2;
   bad.placementRounds = 0;
   EXPECT_THROW(bad.validate(), std::invalid_argument);
+}
+
+// The placement starts from the N - K sphere transform only where that keeps
+// the N-sphere one's shape: horse-gallop frame 0 at 100 spheres loses a part
+// at 90 (mean error 5.84e-3 against 3.44e-3 of the diagonal; the fit from 90
+// spheres plus 10 placed was 23 % worse than from the 100-sphere transform),
+// at 200 it does not at 180 (1.40e-3 against 1.33e-3).
+TEST(Refinement, APlacementStartThatLostAPartOfTheShapeFallsBackToEverySphere)
+{
+  DMAT_REQUIRE_SHARED_DATA();
+  const TriangleSurface horse = readObjFile(dmat_test::sharedDataPath("horse-gallop/0001.obj"));
+  const double diagonal = boundingBoxDiagonal(horse.vertices);
+  const auto meanError = [&](const MedialMesh& m) {
+    return relativeErrorStats(
+      envelopeDistances(horse.vertices, m.centers, m.radii, medialPrimitives(m)), diagonal)
+      .mean;
+  };
+  MedialAxisParameters mat;
+  mat.targetSpheres = 100;
+  const PlacementReference coarse = placementReference(horse, mat, 0.1);
+  std::printf("[ info     ] 100 spheres: 90 %.4e, 100 %.4e; 200 spheres: ", coarse.reducedError,
+    coarse.fullError);
+  EXPECT_TRUE(coarse.lostPart);
+  EXPECT_GT(coarse.reducedError, kLostPartRatio * coarse.fullError);
+  EXPECT_EQ(coarse.placedSpheres, 0);
+  EXPECT_EQ(coarse.mesh.sphereCount(), 100);
+  EXPECT_NEAR(meanError(coarse.mesh), coarse.fullError, 1e-9);
+
+  mat.targetSpheres = 200;
+  const PlacementReference fine = placementReference(horse, mat, 0.1);
+  std::printf("180 %.4e, 200 %.4e\n", fine.reducedError, fine.fullError);
+  EXPECT_FALSE(fine.lostPart);
+  EXPECT_LE(fine.reducedError, kLostPartRatio * fine.fullError);
+  EXPECT_EQ(fine.placedSpheres, 20);
+  EXPECT_EQ(fine.mesh.sphereCount(), 180);
+  EXPECT_NEAR(meanError(fine.mesh), fine.reducedError, 1e-9);
+  EXPECT_THROW(placementReference(horse, mat, 0.7), std::invalid_argument);
 }
