@@ -165,7 +165,9 @@
           keeps one connectivity; a fit takes about three times as long. On the cat's poses
           from pose 0 this lowered the sequence mean by a quarter and the max by a third; it
           makes the result far less sensitive to 1e-5 changes of the reference frame. 0: every
-          sphere from the reference frame's medial axis transform. Not used with a given
+          sphere from the reference frame's medial axis transform. None are placed where the
+          smaller transform lost a part of the shape (its mean error above 1.25 times that of
+          the transform with every sphere; Reference In Use says so). Not used with a given
           reference medial mesh, nor below 20 spheres.
         </Documentation>
         <Hints>
