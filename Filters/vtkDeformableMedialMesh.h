@@ -12,7 +12,8 @@
 // centres, point array "Radius", polys = slabs, lines = cones). Without port
 // 1 the reference is the .ma file ReferenceMedialMeshFileName, and without
 // that the medial axis transform of the reference frame with NumberOfSpheres
-// spheres; GetReferenceInUse says which.
+// spheres, SequencePlacedSpheres of them placed by the whole sequence after
+// the fit; GetReferenceInUse says which.
 // Outputs: port 0, the fitted medial mesh at the requested time; port 1, the
 // surface at that time with point arrays ReconstructionError,
 // RelativeReconstructionError (a fraction of the reference frame's

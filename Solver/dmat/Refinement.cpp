@@ -93,7 +93,8 @@ int sequencePlacedSpheres(int spheres, double fraction)
 {
   if (!(fraction >= 0.0) || !(fraction <= 0.5))
   {
-    throw std::invalid_argument("the fraction of spheres placed by the sequence must be in [0, 0.5] (got " +
+    throw std::invalid_argument(
+      "the fraction of spheres placed by the sequence must be in [0, 0.5] (got " +
       std::to_string(fraction) + ")");
   }
   return spheres < 20 ? 0 : static_cast<int>(std::lround(fraction * spheres));
@@ -354,9 +355,9 @@ RefinedSequence fitSequenceToTarget(const FrameSource& frames, const MedialMesh&
   FitParameters refitParameters = parameters;
   refitParameters.updatePatience = std::max(parameters.updatePatience, 2);
   out.steps.push_back(stepOf(out.fit, reference.sphereCount(), secondsSince(start)));
-  // The spheres placed by the sequence come first, in one round, whatever
-  // the target: they are the reference mesh's last spheres (see
-  // RefinementTarget::sequencePlacedSpheres).
+  // The spheres placed by the sequence come first, in placementRounds
+  // rounds, whatever the target: they are the reference mesh's last spheres
+  // (see RefinementTarget::sequencePlacedSpheres).
   bool placing = target.sequencePlacedSpheres > 0;
   int toPlace = target.sequencePlacedSpheres, placementRoundsLeft = target.placementRounds;
   if (!placing && !target.any())

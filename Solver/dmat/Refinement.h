@@ -36,8 +36,9 @@ struct RefinementTarget
   /// spheres on their edges (the same envelope and errors).
   bool refitEveryFrame = false;
   /// Spheres placed by the sequence, before any target (0: none): the first
-  /// refinement splits this many of the primitives carrying the most squared
-  /// error over every frame, in one round, and refits every frame. With a
+  /// refinements split this many of the primitives carrying the most squared
+  /// error over every frame, in placementRounds rounds, each a refit of every
+  /// frame. With a
   /// reference medial mesh of N - K spheres from the reference frame alone,
   /// K placed so make the N spheres cover the sequence, not one frame (see
   /// sequencePlacedSpheres()). Within the budget.
