@@ -499,8 +499,8 @@ dmat::MedialMesh referenceMedialMesh(vtkPolyData* referenceInput, const std::str
     char ratio[32];
     std::snprintf(ratio, sizeof ratio, "%.2f", placement.reducedError / placement.fullError);
     inUse += "; none placed by the sequence: the transform with " +
-      std::to_string(numberOfSpheres - dmat::sequencePlacedSpheres(numberOfSpheres, placedFraction)) +
-      " spheres lost a part of the shape (mean error " + ratio + "x)";
+      std::to_string(placement.reducedSpheres) + " spheres lost a part of the shape (mean error " +
+      ratio + "x)";
   }
   return mesh;
 }

@@ -17,6 +17,7 @@ PlacementReference placementReference(const TriangleSurface& surface,
   }
   MedialAxisParameters reduced = parameters;
   reduced.targetSpheres = parameters.targetSpheres - placed;
+  out.reducedSpheres = reduced.targetSpheres;
   MedialAxisResult fewer = medialAxisTransform(surface, reduced, cancelled);
   MedialAxisResult all = medialAxisTransform(surface, parameters, cancelled);
   out.reducedError = fewer.meanError;

@@ -25,6 +25,7 @@ struct PlacementReference
   /// Refined mean errors (fractions of the diagonal) of the N - K and the N
   /// sphere transforms; 0 where not computed (K = 0 from the start).
   double reducedError = 0.0, fullError = 0.0;
+  int reducedSpheres = 0;   ///< N - K of the transform compared; 0 where not computed
   bool lostPart = false;    ///< the N - K transform lost a part: K = 0
 };
 

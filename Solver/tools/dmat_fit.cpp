@@ -644,9 +644,8 @@ int run(int argc, char** argv)
       std::printf("spheres placed by the sequence: none: the %d-sphere medial axis transform "
                   "lost a part of the shape (mean error %.4e, %.2fx the %d-sphere one's %.4e); "
                   "all %d from the reference frame\n",
-        o.spheres - dmat::sequencePlacedSpheres(o.spheres, o.sequenceFraction),
-        placement.reducedError, placement.reducedError / placement.fullError, o.spheres,
-        placement.fullError, o.spheres);
+        placement.reducedSpheres, placement.reducedError,
+        placement.reducedError / placement.fullError, o.spheres, placement.fullError, o.spheres);
     }
     dmat::MedialMesh m = std::move(placement.mesh);
     matSeconds = std::chrono::duration<double>(Clock::now() - t0).count();

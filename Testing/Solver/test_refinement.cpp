@@ -368,6 +368,7 @@ TEST(Refinement, APlacementStartThatLostAPartOfTheShapeFallsBackToEverySphere)
   EXPECT_TRUE(coarse.lostPart);
   EXPECT_GT(coarse.reducedError, kLostPartRatio * coarse.fullError);
   EXPECT_EQ(coarse.placedSpheres, 0);
+  EXPECT_EQ(coarse.reducedSpheres, 90);
   EXPECT_EQ(coarse.mesh.sphereCount(), 100);
   EXPECT_NEAR(meanError(coarse.mesh), coarse.fullError, 1e-9);
 
