@@ -819,10 +819,9 @@ vtkDeformableMedialMesh::PassOutcome vtkDeformableMedialMesh::FitToTarget()
   target.maxError = this->TargetError;
   target.meanError = this->TargetMeanError;
   target.sequencePlacedSpheres = passes.placedSpheres;
-  // The budget counts from all NumberOfSpheres (0: twice those).
-  target.maxSpheres = this->MaximumNumberOfSpheres == 0 && target.sequencePlacedSpheres > 0
-    ? 2 * this->NumberOfSpheres
-    : this->MaximumNumberOfSpheres;
+  // 0: the refinement's default, twice the reference's spheres and the
+  // placed ones (all NumberOfSpheres).
+  target.maxSpheres = this->MaximumNumberOfSpheres;
   dmat::FrameSource frames;
   frames.frameCount = in.frameCount();
   frames.load = [&passes](int k) {

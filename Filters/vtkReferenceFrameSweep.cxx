@@ -405,7 +405,6 @@ void vtkReferenceFrameSweep::Sweep(vtkInformationVector* outputVector)
             dmat::placementReference(surface, mat, this->SequencePlacedSpheres);
           dmat::RefinementTarget placement;
           placement.sequencePlacedSpheres = reference.placedSpheres;
-          placement.maxSpheres = this->NumberOfSpheres;
           dmat::RefinedSequence fit = dmat::fitSequenceToTarget(dmat::framesInMemory(in.frames),
             reference.mesh, jobs[j].frame, parameters, placement);
           result.spheres = fit.reference.sphereCount();

@@ -360,14 +360,14 @@ RefinedSequence fitSequenceToTarget(const FrameSource& frames, const MedialMesh&
   // (see RefinementTarget::sequencePlacedSpheres).
   bool placing = target.sequencePlacedSpheres > 0;
   int toPlace = target.sequencePlacedSpheres, placementRoundsLeft = target.placementRounds;
-  if (!placing && !target.any())
-  {
-    out.targetMet = true;
-    out.message = "no target";
-    return out;
-  }
   while (true)
   {
+    if (!placing && !target.any())
+    {
+      out.targetMet = true;
+      out.message = "no target";
+      return out;
+    }
     std::vector<int> above;
     std::vector<ErrorCarrier> carriers;
     const int spheres = out.reference.sphereCount();
@@ -380,7 +380,7 @@ RefinedSequence fitSequenceToTarget(const FrameSource& frames, const MedialMesh&
       // In rounds: a round's spheres go where the error is after the
       // previous round's refit.
       const int place = std::min(budget - spheres,
-        (toPlace + placementRoundsLeft - 1) / std::max(1, placementRoundsLeft));
+        (toPlace + placementRoundsLeft - 1) / placementRoundsLeft);
       if (place > 0)
       {
         carriers = primitivesCarryingTheError(out.fit, everyError, place);
@@ -414,12 +414,6 @@ RefinedSequence fitSequenceToTarget(const FrameSource& frames, const MedialMesh&
       {
         // Nothing to split (lone spheres only): the target, if any, next.
         placing = false;
-        if (!target.any())
-        {
-          out.targetMet = true;
-          out.message = "no target";
-          return out;
-        }
         continue;
       }
       out.message = "no cone or slab carries the error above the target: not refined further";
@@ -480,12 +474,6 @@ RefinedSequence fitSequenceToTarget(const FrameSource& frames, const MedialMesh&
       toPlace -= refined.sphereCount() - spheres;
       out.placedSpheres += refined.sphereCount() - spheres;
       placing = --placementRoundsLeft > 0 && toPlace > 0;
-      if (!placing && !target.any())
-      {
-        out.targetMet = true;
-        out.message = "no target";
-        return out;
-      }
     }
   }
 }

@@ -630,15 +630,12 @@ int run(int argc, char** argv)
     const auto t0 = Clock::now();
     dmat::MedialAxisParameters mat;
     // The last spheres are placed by the sequence (the refinement's first
-    // rounds); the budget of a target counts from all N.
+    // rounds); the budget of a target counts from all N (the refinement's
+    // default: twice the reference's spheres and the placed ones).
     mat.targetSpheres = o.spheres;
     dmat::PlacementReference placement =
       dmat::placementReference(*referenceSurface, mat, o.sequenceFraction);
     o.target.sequencePlacedSpheres = placement.placedSpheres;
-    if (o.target.maxSpheres == 0)
-    {
-      o.target.maxSpheres = 2 * o.spheres;
-    }
     if (placement.lostPart && !o.quiet)
     {
       std::printf("spheres placed by the sequence: none: the %d-sphere medial axis transform "
