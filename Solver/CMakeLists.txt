@@ -7,6 +7,7 @@ add_library(dmat_solver STATIC
   dmat/TextTokenizer.cpp
   dmat/FileIO.cpp
   dmat/Threads.cpp
+  dmat/ParallelLoop.cpp
   dmat/MedialMesh.cpp
   dmat/MaFile.cpp
   dmat/ObjFile.cpp

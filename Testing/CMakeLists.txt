@@ -27,6 +27,7 @@ set(DMAT_SOLVER_TESTS
   test_dmat_fit_cli
   test_dmat_mat_cli
   test_threads
+  test_parallel_loop
   test_parser_fuzz
   test_winding_number
   test_voronoi_medial_mesh

@@ -366,16 +366,36 @@ Candidate simplifyAndRefine(const TriangleSurface& surface, const MedialMesh& in
 
 namespace
 {
-MedialAxisResult transformOfUnitSurface(const TriangleSurface& surface,
-  const MedialAxisParameters& parameters, const std::function<bool()>& cancelled,
-  const std::function<void(double)>& progress);
+std::vector<MedialAxisResult> transformsOfUnitSurface(const TriangleSurface& surface,
+  const MedialAxisParameters& parameters, const std::vector<int>& sphereCounts,
+  const std::function<bool()>& cancelled, const std::function<void(double)>& progress);
 } // namespace
 
 MedialAxisResult medialAxisTransform(const TriangleSurface& input,
   const MedialAxisParameters& parameters, const std::function<bool()>& cancelled,
   const std::function<void(double)>& progress)
 {
+  return std::move(
+    medialAxisTransforms(input, parameters, {parameters.targetSpheres}, cancelled, progress)[0]);
+}
+
+std::vector<MedialAxisResult> medialAxisTransforms(const TriangleSurface& input,
+  const MedialAxisParameters& parameters, const std::vector<int>& sphereCounts,
+  const std::function<bool()>& cancelled, const std::function<void(double)>& progress)
+{
   parameters.validate();
+  if (sphereCounts.empty())
+  {
+    throw std::invalid_argument("the medial axis transforms need at least one sphere count");
+  }
+  for (int count : sphereCounts)
+  {
+    const std::string error = targetSpheresError(count);
+    if (!error.empty())
+    {
+      throw std::invalid_argument(error);
+    }
+  }
   validateTriangleSurface(input, "the surface");
   // Vertices no triangle uses are not surface (they would be samples).
   const TriangleSurface surface = withoutUnreferencedVertices(input);
@@ -410,33 +430,37 @@ MedialAxisResult medialAxisTransform(const TriangleSurface& input,
   {
     unit.vertices.push_back(v / scale - centre / scale);
   }
-  MedialAxisResult result = transformOfUnitSurface(unit, parameters, cancelled, progress);
-  result.unreferencedVertices = static_cast<int>(input.vertices.size() - surface.vertices.size());
-  for (Vec3& c : result.mesh.centers)
+  std::vector<MedialAxisResult> results =
+    transformsOfUnitSurface(unit, parameters, sphereCounts, cancelled, progress);
+  for (MedialAxisResult& result : results)
   {
-    c = centre + scale * c;
-  }
-  for (double& r : result.mesh.radii)
-  {
-    r *= scale;
-  }
-  for (std::size_t l = 0; l < result.mesh.radii.size(); ++l)
-  {
-    if (!result.mesh.centers[l].allFinite() || !std::isfinite(result.mesh.radii[l]) ||
-      !(result.mesh.radii[l] > 0.0))
+    result.unreferencedVertices = static_cast<int>(input.vertices.size() - surface.vertices.size());
+    for (Vec3& c : result.mesh.centers)
     {
-      throw std::invalid_argument("the surface's coordinates (extent " + std::to_string(scale) +
-        ") are too large or too small for its medial mesh in doubles");
+      c = centre + scale * c;
+    }
+    for (double& r : result.mesh.radii)
+    {
+      r *= scale;
+    }
+    for (std::size_t l = 0; l < result.mesh.radii.size(); ++l)
+    {
+      if (!result.mesh.centers[l].allFinite() || !std::isfinite(result.mesh.radii[l]) ||
+        !(result.mesh.radii[l] > 0.0))
+      {
+        throw std::invalid_argument("the surface's coordinates (extent " + std::to_string(scale) +
+          ") are too large or too small for its medial mesh in doubles");
+      }
     }
   }
-  return result;
+  return results;
 }
 
 namespace
 {
-MedialAxisResult transformOfUnitSurface(const TriangleSurface& surface,
-  const MedialAxisParameters& parameters, const std::function<bool()>& cancelled,
-  const std::function<void(double)>& progress)
+std::vector<MedialAxisResult> transformsOfUnitSurface(const TriangleSurface& surface,
+  const MedialAxisParameters& parameters, const std::vector<int>& sphereCounts,
+  const std::function<bool()>& cancelled, const std::function<void(double)>& progress)
 {
   const auto report = [&](double fraction) {
     if (progress)
@@ -451,11 +475,9 @@ MedialAxisResult transformOfUnitSurface(const TriangleSurface& surface,
     }
   };
   report(0.0);
-  MedialAxisResult result;
   const auto start = Clock::now();
   const std::vector<Vec3> samples = surfaceSamples(surface, parameters.maxSamples,
     static_cast<int>(parameters.extraSampleRatio * surface.vertices.size()), parameters.seed);
-  result.sampleCount = static_cast<int>(samples.size());
   // The winding numbers' hierarchy is built beside the first Delaunay
   // tetrahedralization (both serial; the inside test is their first
   // meeting point) when a second thread is allowed: on the 135k-vertex
@@ -507,7 +529,7 @@ MedialAxisResult transformOfUnitSurface(const TriangleSurface& surface,
     jittered.jittered = true;
     initials.push_back(std::move(jittered));
   }
-  result.voronoiSeconds = secondsSince(start);
+  const double voronoiSeconds = secondsSince(start);
   report(0.5);
   checkCancelled();
 
@@ -522,22 +544,26 @@ MedialAxisResult transformOfUnitSurface(const TriangleSurface& surface,
     touching.push_back(
       contactQuadrics(initial.mesh, initial.samples, initial.info.contactSamples, 1.0));
   }
-  // One candidate per (initial mesh, contact weight), in parallel (the
-  // collapses are serial): the greedy collapse order is sensitive to the
-  // weight (horse frame 0 at 200 spheres: mean 1.94e-3 .. 2.14e-3 of the
-  // diagonal over weights 0 .. 1), so the lowest-error candidate is kept.
+  // One candidate per (sphere count, initial mesh, contact weight), in
+  // parallel (the collapses are serial): the greedy collapse order is
+  // sensitive to the weight (horse frame 0 at 200 spheres: mean 1.94e-3 ..
+  // 2.14e-3 of the diagonal over weights 0 .. 1), so the lowest-error
+  // candidate of each sphere count is kept.
   const int weights = static_cast<int>(parameters.contactWeights.size());
-  const int count = weights * static_cast<int>(initials.size());
+  const int perCount = weights * static_cast<int>(initials.size());
+  const int count = perCount * static_cast<int>(sphereCounts.size());
   std::vector<Candidate> candidates(count);
   std::vector<std::string> errors(count);
 #pragma omp parallel for schedule(dynamic, 1)
   for (int k = 0; k < count; ++k)
   {
-    const int i = k / weights;
+    const int i = (k % perCount) / weights;
+    MedialAxisParameters forCount = parameters;
+    forCount.targetSpheres = sphereCounts[k / perCount];
     try
     {
       candidates[k] = simplifyAndRefine(surface, initials[i].mesh, slabQuadrics[i], touching[i],
-        parameters.contactWeights[k % weights], parameters, diagonal, cancelled);
+        parameters.contactWeights[k % weights], forCount, diagonal, cancelled);
     }
     catch (const FitCancelled&)
     {
@@ -556,35 +582,44 @@ MedialAxisResult transformOfUnitSurface(const TriangleSurface& surface,
       throw std::runtime_error("the medial axis transform failed: " + e);
     }
   }
-  // The candidate nearest the target sphere count (one whose collapses got
-  // stuck has more spheres, so a lower error that is no fair comparison),
-  // then the lowest mean error; ties to the first.
-  const auto excess = [&](const Candidate& c) {
-    return std::max(0, c.mesh.sphereCount() - parameters.targetSpheres);
-  };
-  int best = 0;
-  for (int k = 1; k < count; ++k)
+  std::vector<MedialAxisResult> results(sphereCounts.size());
+  const double simplifySeconds = secondsSince(simplifyStart);
+  for (std::size_t t = 0; t < sphereCounts.size(); ++t)
   {
-    const int e = excess(candidates[k]), b = excess(candidates[best]);
-    if (e < b || (e == b && candidates[k].meanError < candidates[best].meanError))
+    // The candidate nearest the target sphere count (one whose collapses
+    // got stuck has more spheres, so a lower error that is no fair
+    // comparison), then the lowest mean error; ties to the first.
+    const auto excess = [&](const Candidate& c) {
+      return std::max(0, c.mesh.sphereCount() - sphereCounts[t]);
+    };
+    const int first = static_cast<int>(t) * perCount;
+    int best = first;
+    for (int k = first + 1; k < first + perCount; ++k)
     {
-      best = k;
+      const int e = excess(candidates[k]), b = excess(candidates[best]);
+      if (e < b || (e == b && candidates[k].meanError < candidates[best].meanError))
+      {
+        best = k;
+      }
     }
+    MedialAxisResult& result = results[t];
+    const Initial& chosen = initials[(best - first) / weights];
+    result.sampleCount = static_cast<int>(samples.size());
+    result.jittered = chosen.jittered;
+    result.initialSpheres = chosen.mesh.sphereCount();
+    result.initialEdges = static_cast<int>(allEdges(chosen.mesh).size());
+    result.initialTriangles = static_cast<int>(chosen.mesh.triangles.size());
+    result.contactWeight = parameters.contactWeights[best % weights];
+    result.mesh = std::move(candidates[best].mesh);
+    result.forcedCollapses = candidates[best].forcedCollapses;
+    result.refined = candidates[best].refined;
+    result.meanError = candidates[best].meanError;
+    result.loneSpheresReplaced = candidates[best].loneSpheresReplaced;
+    result.voronoiSeconds = voronoiSeconds;
+    result.simplifySeconds = simplifySeconds;
   }
-  const Initial& chosen = initials[best / weights];
-  result.jittered = chosen.jittered;
-  result.initialSpheres = chosen.mesh.sphereCount();
-  result.initialEdges = static_cast<int>(allEdges(chosen.mesh).size());
-  result.initialTriangles = static_cast<int>(chosen.mesh.triangles.size());
-  result.contactWeight = parameters.contactWeights[best % weights];
-  result.mesh = std::move(candidates[best].mesh);
-  result.forcedCollapses = candidates[best].forcedCollapses;
-  result.refined = candidates[best].refined;
-  result.meanError = candidates[best].meanError;
-  result.loneSpheresReplaced = candidates[best].loneSpheresReplaced;
-  result.simplifySeconds = secondsSince(simplifyStart);
   report(1.0);
-  return result;
+  return results;
 }
 } // namespace
 } // namespace dmat

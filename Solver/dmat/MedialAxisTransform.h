@@ -106,6 +106,16 @@ MedialAxisResult medialAxisTransform(const TriangleSurface& surface,
   const MedialAxisParameters& parameters, const std::function<bool()>& cancelled = {},
   const std::function<void(double)>& progress = {});
 
+/// The transforms of one surface at several sphere counts (each as
+/// medialAxisTransform gives it, with parameters.targetSpheres replaced by
+/// that count; parameters.targetSpheres itself is not used), sharing the
+/// samples and the Voronoi step, with their simplifications side by side on
+/// the threads. Throws std::invalid_argument for no count or a count out of
+/// range, else as medialAxisTransform.
+std::vector<MedialAxisResult> medialAxisTransforms(const TriangleSurface& surface,
+  const MedialAxisParameters& parameters, const std::vector<int>& sphereCounts,
+  const std::function<bool()>& cancelled = {}, const std::function<void(double)>& progress = {});
+
 /// Q-MAT's initial quadrics: every sphere gets the two tangent planes of each
 /// slab it belongs to, through its own point of tangency, so a collapse keeps
 /// the slabs' boundary surfaces where they are.

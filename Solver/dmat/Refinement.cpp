@@ -1,11 +1,14 @@
 #include "dmat/Refinement.h"
 
 #include "dmat/Footprint.h"
+#include "dmat/ParallelLoop.h"
 #include "dmat/Timing.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <numeric>
 #include <stdexcept>
 #include <unordered_set>
@@ -430,8 +433,6 @@ RefinedSequence fitSequenceToTarget(const FrameSource& frames, const MedialMesh&
     // took 33 s refitting every frame.
     start = Clock::now();
     const TriangleSurface referenceSurface = frames.load(referenceFrame);
-    SequenceFit fit(refined, referenceSurface, referenceFrame, frames.frameCount,
-      refitParameters, frames.names);
     // The placement round refits every frame (there is no target to be
     // within yet).
     std::vector<char> refit(out.fit.frames.size(), placing || target.refitEveryFrame ? 1 : 0);
@@ -439,32 +440,73 @@ RefinedSequence fitSequenceToTarget(const FrameSource& frames, const MedialMesh&
     {
       refit[k] = 1;
     }
-    const std::vector<int> order = fit.frameOrder();
-    for (std::size_t n = 0; n < order.size(); ++n)
+    // The frames side by side, each thread with a fit of its own (a fitter
+    // keeps its factorisation between frames); the results are the same
+    // whatever the thread count. The caller's code (frames.load, which may
+    // make VTK objects, and the callbacks) runs on one thread at a time.
+    const std::vector<int> order = fitOrder(referenceFrame, frames.frameCount);
+    std::vector<std::unique_ptr<SequenceFit>> fits(parallelLoopThreads(order.size()));
+    for (auto& fit : fits)
     {
-      const int k = order[n];
-      const FrameResult& previous = out.fit.frames[k];
-      std::vector<Vec3> centers = previous.centers;
-      std::vector<double> radii = previous.radii;
-      addSplitSpheres(splits, centers, radii);
-      const TriangleSurface surface = k == referenceFrame ? referenceSurface : frames.load(k);
-      if (refit[k])
+      fit = std::make_unique<SequenceFit>(refined, referenceSurface, referenceFrame,
+        frames.frameCount, refitParameters, frames.names);
+    }
+    std::vector<int> fittedBy(order.size(), 0);
+    std::mutex callerCode;
+    parallelLoop(
+      order.size(),
+      [&](int thread, std::size_t n, const std::function<bool()>& stop) {
+        const int k = order[n];
+        const FrameResult& previous = out.fit.frames[k];
+        std::vector<Vec3> centers = previous.centers;
+        std::vector<double> radii = previous.radii;
+        addSplitSpheres(splits, centers, radii);
+        TriangleSurface surface;
+        if (k == referenceFrame)
+        {
+          surface = referenceSurface;
+        }
+        else
+        {
+          const std::lock_guard<std::mutex> lock(callerCode);
+          surface = frames.load(k);
+        }
+        SequenceFit& fit = *fits[thread];
+        if (refit[k])
+        {
+          fit.fitFrameFrom(k, surface, centers, radii, stop);
+        }
+        else
+        {
+          fit.keepFrameAsIs(k, surface, centers, radii, previous.energy);
+        }
+        fittedBy[k] = thread;
+      },
+      [&](std::size_t done) {
+        const std::lock_guard<std::mutex> lock(callerCode);
+        progress(static_cast<double>(done) / order.size(),
+          std::to_string(refined.sphereCount()) + " spheres: " + std::to_string(done) + " of " +
+            std::to_string(order.size()) + " frames");
+      },
+      [&]() {
+        const std::lock_guard<std::mutex> lock(callerCode);
+        return cancelled();
+      });
+    std::vector<SequenceResult> results;
+    for (auto& fit : fits)
+    {
+      results.push_back(fit->takeResult());
+    }
+    SequenceResult result = std::move(results[0]);
+    for (std::size_t k = 0; k < order.size(); ++k)
+    {
+      if (fittedBy[k] != 0)
       {
-        fit.fitFrameFrom(k, surface, centers, radii, cancelled);
-      }
-      else
-      {
-        fit.keepFrameAsIs(k, surface, centers, radii, previous.energy);
-      }
-      progress(static_cast<double>(n + 1) / order.size(),
-        std::to_string(refined.sphereCount()) + " spheres: frame " + std::to_string(k));
-      if (cancelled())
-      {
-        throw FitCancelled();
+        result.frames[k] = std::move(results[fittedBy[k]].frames[k]);
       }
     }
     out.reference = refined;
-    out.fit = fit.takeResult();
+    out.fit = std::move(result);
     // The reference frame's fit is the next refinement's reference mesh: the
     // new spheres' rest positions are where the fit put them.
     base = fittedMedialMesh(refined, out.fit.frames[referenceFrame]);

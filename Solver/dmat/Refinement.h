@@ -129,8 +129,11 @@ EdgeSplit splitNearFootprint(const Primitive& primitive, const Vec3& barycentric
 /// new spheres interpolated (the same envelope, kept when the refit does not
 /// beat it), and after each refit the refined reference mesh is the
 /// reference frame's fit (the new spheres' rest positions in the ARAP term
-/// are where the fit moved them, not on the old edges). Throws like
-/// fitSequence.
+/// are where the fit moved them, not on the old edges). The refits of the
+/// frames run side by side on the solver's threads (ParallelLoop.h), with
+/// the same results on any count; frames.load and the callbacks are called
+/// on one thread at a time, the callbacks on the calling thread only.
+/// Throws like fitSequence.
 RefinedSequence fitSequenceToTarget(const FrameSource& frames, const MedialMesh& reference,
   int referenceFrame, const FitParameters& parameters, const RefinementTarget& target,
   const SequenceCallbacks& callbacks = {});

@@ -15,11 +15,12 @@ PlacementReference placementReference(const TriangleSurface& surface,
     out.mesh = medialAxisTransform(surface, parameters, cancelled).mesh;
     return out;
   }
-  MedialAxisParameters reduced = parameters;
-  reduced.targetSpheres = parameters.targetSpheres - placed;
-  out.reducedSpheres = reduced.targetSpheres;
-  MedialAxisResult fewer = medialAxisTransform(surface, reduced, cancelled);
-  MedialAxisResult all = medialAxisTransform(surface, parameters, cancelled);
+  out.reducedSpheres = parameters.targetSpheres - placed;
+  // One Voronoi step for both transforms.
+  std::vector<MedialAxisResult> both = medialAxisTransforms(
+    surface, parameters, {out.reducedSpheres, parameters.targetSpheres}, cancelled);
+  MedialAxisResult& fewer = both[0];
+  MedialAxisResult& all = both[1];
   out.reducedError = fewer.meanError;
   out.fullError = all.meanError;
   out.lostPart = fewer.meanError > kLostPartRatio * all.meanError;

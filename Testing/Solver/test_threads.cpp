@@ -2,6 +2,7 @@
 // not depend on it, bit for bit.
 #include "TestSupport.h"
 #include "dmat/MedialAxisTransform.h"
+#include "dmat/Refinement.h"
 #include "dmat/SequenceFitter.h"
 #include "dmat/Threads.h"
 
@@ -176,4 +177,68 @@ TEST(Threads, TheMedialAxisTransformIsBitwiseTheSameForAnyThreadCount)
     EXPECT_EQ(other.edges, one.edges) << threads << " threads";
     EXPECT_EQ(other.triangles, one.triangles) << threads << " threads";
   }
+}
+
+// The refinement refits its frames side by side, one fit per thread: the
+// same spheres, errors and energies as on one thread.
+TEST(Threads, TheRefinementsFramesSideBySideGiveTheSameFitForAnyThreadCount)
+{
+  const TriangleSurface s =
+    dmat_test::capsuleSurface(Vec3(0, 0, 0), 0.5, Vec3(2, 0, 0), 0.3, 24, 48);
+  std::vector<TriangleSurface> frames;
+  for (int k = 0; k < 5; ++k)
+  {
+    frames.push_back(dmat_test::movedRigidly(s, dmat_test::rotationAbout(Vec3(0, 1, 0), 0.1 * k),
+      Vec3(0, 0.05 * k, 0)));
+  }
+  MedialMesh reference;
+  reference.centers = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0)};
+  reference.radii = {0.45, 0.4, 0.28};
+  reference.edges = {{0, 1}, {1, 2}};
+  RefinementTarget placement;
+  placement.sequencePlacedSpheres = 4;
+  const auto refine = [&]() {
+    return fitSequenceToTarget(framesInMemory(frames), reference, 2, FitParameters(), placement);
+  };
+  const RefinedSequence one = withThreads(1, refine);
+  ASSERT_EQ(one.placedSpheres, 4);
+  for (int threads : {2, 3})
+  {
+    const RefinedSequence other = withThreads(threads, refine);
+    EXPECT_EQ(other.reference.edges, one.reference.edges) << threads << " threads";
+    ASSERT_EQ(other.fit.frames.size(), one.fit.frames.size());
+    for (std::size_t k = 0; k < one.fit.frames.size(); ++k)
+    {
+      EXPECT_EQ(other.fit.frames[k].frame, static_cast<int>(k));
+      expectBitwiseEqual(other.fit.frames[k].centers, one.fit.frames[k].centers, "centres");
+      EXPECT_EQ(other.fit.frames[k].radii, one.fit.frames[k].radii) << threads << " threads";
+      EXPECT_EQ(other.fit.frames[k].vertexErrors, one.fit.frames[k].vertexErrors);
+      EXPECT_EQ(other.fit.frames[k].energy, one.fit.frames[k].energy) << threads << " threads";
+    }
+  }
+}
+
+// Several sphere counts in one call share the Voronoi step: each result is
+// the one transform of that count, bit for bit.
+TEST(Threads, TheTransformsAtSeveralCountsAreEachTheTransformOfThatCount)
+{
+  const TriangleSurface s =
+    dmat_test::capsuleSurface(Vec3(0, 0, 0), 0.5, Vec3(2, 0, 0), 0.3, 12, 24);
+  MedialAxisParameters parameters;
+  const std::vector<MedialAxisResult> both = medialAxisTransforms(s, parameters, {12, 20});
+  ASSERT_EQ(both.size(), 2u);
+  for (int t = 0; t < 2; ++t)
+  {
+    parameters.targetSpheres = t == 0 ? 12 : 20;
+    const MedialAxisResult alone = medialAxisTransform(s, parameters);
+    expectBitwiseEqual(both[t].mesh.centers, alone.mesh.centers, "centres");
+    EXPECT_EQ(both[t].mesh.radii, alone.mesh.radii) << parameters.targetSpheres;
+    EXPECT_EQ(both[t].mesh.edges, alone.mesh.edges) << parameters.targetSpheres;
+    EXPECT_EQ(both[t].mesh.triangles, alone.mesh.triangles) << parameters.targetSpheres;
+    EXPECT_EQ(both[t].meanError, alone.meanError);
+    EXPECT_EQ(both[t].contactWeight, alone.contactWeight);
+  }
+  EXPECT_NE(both[0].mesh.sphereCount(), both[1].mesh.sphereCount());
+  EXPECT_THROW(medialAxisTransforms(s, parameters, {}), std::invalid_argument);
+  EXPECT_THROW(medialAxisTransforms(s, parameters, {12, 1}), std::invalid_argument);
 }
