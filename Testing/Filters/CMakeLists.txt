@@ -50,6 +50,7 @@ dmat_add_pvpython_test(Filters.Render test_render.py DISPLAY)
 dmat_add_pvpython_test(Filters.OBJSeriesReader test_obj_series_reader.py)
 dmat_add_pvpython_test(Filters.FilterInputs test_filter_inputs.py)
 dmat_add_pvpython_test(Filters.AutoReference test_auto_reference.py)
+dmat_add_pvpython_test(Filters.PerturbedReference test_perturbed_reference.py)
 # Three sweeps of every reference frame, each fit with its spheres placed by
 # the sequence (324 s alone on 2 cores; more beside another test under -j2).
 set_tests_properties(Filters.AutoReference PROPERTIES TIMEOUT 1200)
