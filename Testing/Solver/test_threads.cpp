@@ -1,6 +1,7 @@
 // The thread count (Threads.h): clamped to the cores, and results that do
 // not depend on it, bit for bit.
 #include "TestSupport.h"
+#include "dmat/Cancellation.h"
 #include "dmat/MedialAxisTransform.h"
 #include "dmat/Refinement.h"
 #include "dmat/SequenceFitter.h"
@@ -9,6 +10,8 @@
 #include <gtest/gtest.h>
 
 #include <stdexcept>
+#include <string>
+#include <thread>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -241,4 +244,62 @@ TEST(Threads, TheTransformsAtSeveralCountsAreEachTheTransformOfThatCount)
   EXPECT_NE(both[0].mesh.sphereCount(), both[1].mesh.sphereCount());
   EXPECT_THROW(medialAxisTransforms(s, parameters, {}), std::invalid_argument);
   EXPECT_THROW(medialAxisTransforms(s, parameters, {12, 1}), std::invalid_argument);
+}
+
+// A cancellation while the frames are refitted side by side ends the
+// refinement with FitCancelled, and the callbacks (a VTK filter's progress
+// and abort test) are only ever called on the calling thread.
+TEST(Threads, TheRefinementsCallbacksStayOnTheCallingThreadAndCancelTheRefits)
+{
+  const TriangleSurface s =
+    dmat_test::capsuleSurface(Vec3(0, 0, 0), 0.5, Vec3(2, 0, 0), 0.3, 24, 48);
+  std::vector<TriangleSurface> frames;
+  for (int k = 0; k < 6; ++k)
+  {
+    frames.push_back(dmat_test::movedRigidly(s, dmat_test::rotationAbout(Vec3(0, 1, 0), 0.1 * k),
+      Vec3(0, 0.05 * k, 0)));
+  }
+  MedialMesh reference;
+  reference.centers = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0)};
+  reference.radii = {0.45, 0.4, 0.28};
+  reference.edges = {{0, 1}, {1, 2}};
+  RefinementTarget placement;
+  placement.sequencePlacedSpheres = 4;
+  for (int threads : {1, 2})
+  {
+    const std::thread::id caller = std::this_thread::get_id();
+    int elsewhere = 0, refitProgress = 0;
+    bool refining = false, cancelNow = false;
+    SequenceCallbacks callbacks;
+    callbacks.progress = [&](double, const std::string& message) {
+      elsewhere += std::this_thread::get_id() != caller ? 1 : 0;
+      refining = refining || message.rfind("refining", 0) == 0;
+      refitProgress += refining && message.find(" of ") != std::string::npos ? 1 : 0;
+    };
+    callbacks.cancelled = [&]() {
+      elsewhere += std::this_thread::get_id() != caller ? 1 : 0;
+      return cancelNow;
+    };
+    // Uncancelled: every refit reports on the calling thread.
+    withThreads(threads, [&]() {
+      return fitSequenceToTarget(
+        framesInMemory(frames), reference, 0, FitParameters(), placement, callbacks);
+    });
+    EXPECT_EQ(elsewhere, 0) << threads << " threads";
+    EXPECT_GT(refitProgress, 0) << threads << " threads";
+    // Cancelled once the first refit starts.
+    refining = false;
+    callbacks.progress = [&](double, const std::string& message) {
+      elsewhere += std::this_thread::get_id() != caller ? 1 : 0;
+      cancelNow = cancelNow || message.rfind("refining", 0) == 0;
+    };
+    EXPECT_THROW(withThreads(threads,
+                   [&]() {
+                     return fitSequenceToTarget(framesInMemory(frames), reference, 0,
+                       FitParameters(), placement, callbacks);
+                   }),
+      FitCancelled)
+      << threads << " threads";
+    EXPECT_EQ(elsewhere, 0) << threads << " threads";
+  }
 }
