@@ -5,7 +5,7 @@ close to the unmoved sequence's, with the product's own 200-sphere reference
 medial mesh (`dmat-fit --spheres 200`, its defaults): the average over the
 frames of each frame's mean error within 5 %, as the issue asks, and the
 average of each frame's max error within 7.5 %. The issue asks 5 % of the
-max too; measured, seed 4 gives 5.8 % (per-frame maxima move by up to 30 %
+max too; measured, seed 4 gives 5.8 % (per-frame maxima move by up to 41 %
 between seeds, as the largest error moves to another vertex), so the max's
 bound is the measured spread plus a margin, a guard against a return of the
 32 % it was before the spheres placed by the sequence.

@@ -48,6 +48,29 @@ void expectBitwiseEqual(const std::vector<Vec3>& a, const std::vector<Vec3>& b, 
     ASSERT_EQ(a[i].z(), b[i].z()) << what << " " << i;
   }
 }
+/// A capsule turning and rising a little over `count` frames.
+std::vector<TriangleSurface> capsuleFrames(int count)
+{
+  const TriangleSurface s =
+    dmat_test::capsuleSurface(Vec3(0, 0, 0), 0.5, Vec3(2, 0, 0), 0.3, 24, 48);
+  std::vector<TriangleSurface> frames;
+  for (int k = 0; k < count; ++k)
+  {
+    frames.push_back(dmat_test::movedRigidly(s, dmat_test::rotationAbout(Vec3(0, 1, 0), 0.1 * k),
+      Vec3(0, 0.05 * k, 0)));
+  }
+  return frames;
+}
+
+/// Three spheres on the capsule's axis joined by two cones.
+MedialMesh capsuleReference()
+{
+  MedialMesh reference;
+  reference.centers = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0)};
+  reference.radii = {0.45, 0.4, 0.28};
+  reference.edges = {{0, 1}, {1, 2}};
+  return reference;
+}
 } // namespace
 
 TEST(Threads, ZeroMeansAllCoresAndMoreIsClamped)
@@ -136,18 +159,8 @@ TEST(Threads, ARequestOutsideItsRangeIsNamed)
 // transform, compared bit for bit.
 TEST(Threads, TheFitIsBitwiseTheSameForAnyThreadCount)
 {
-  const TriangleSurface s =
-    dmat_test::capsuleSurface(Vec3(0, 0, 0), 0.5, Vec3(2, 0, 0), 0.3, 24, 48);
-  std::vector<TriangleSurface> frames;
-  for (int k = 0; k < 3; ++k)
-  {
-    frames.push_back(dmat_test::movedRigidly(s, dmat_test::rotationAbout(Vec3(0, 1, 0), 0.1 * k),
-      Vec3(0, 0.05 * k, 0)));
-  }
-  MedialMesh reference;
-  reference.centers = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0)};
-  reference.radii = {0.45, 0.4, 0.28};
-  reference.edges = {{0, 1}, {1, 2}};
+  const std::vector<TriangleSurface> frames = capsuleFrames(3);
+  const MedialMesh reference = capsuleReference();
   const auto fit = [&]() { return fitSequence(framesInMemory(frames), reference, 0, FitParameters()); };
   const SequenceResult one = withThreads(1, fit);
   for (int threads : {2, 3})
@@ -186,18 +199,8 @@ TEST(Threads, TheMedialAxisTransformIsBitwiseTheSameForAnyThreadCount)
 // same spheres, errors and energies as on one thread.
 TEST(Threads, TheRefinementsFramesSideBySideGiveTheSameFitForAnyThreadCount)
 {
-  const TriangleSurface s =
-    dmat_test::capsuleSurface(Vec3(0, 0, 0), 0.5, Vec3(2, 0, 0), 0.3, 24, 48);
-  std::vector<TriangleSurface> frames;
-  for (int k = 0; k < 5; ++k)
-  {
-    frames.push_back(dmat_test::movedRigidly(s, dmat_test::rotationAbout(Vec3(0, 1, 0), 0.1 * k),
-      Vec3(0, 0.05 * k, 0)));
-  }
-  MedialMesh reference;
-  reference.centers = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0)};
-  reference.radii = {0.45, 0.4, 0.28};
-  reference.edges = {{0, 1}, {1, 2}};
+  const std::vector<TriangleSurface> frames = capsuleFrames(5);
+  const MedialMesh reference = capsuleReference();
   RefinementTarget placement;
   placement.sequencePlacedSpheres = 4;
   const auto refine = [&]() {
@@ -251,18 +254,8 @@ TEST(Threads, TheTransformsAtSeveralCountsAreEachTheTransformOfThatCount)
 // and abort test) are only ever called on the calling thread.
 TEST(Threads, TheRefinementsCallbacksStayOnTheCallingThreadAndCancelTheRefits)
 {
-  const TriangleSurface s =
-    dmat_test::capsuleSurface(Vec3(0, 0, 0), 0.5, Vec3(2, 0, 0), 0.3, 24, 48);
-  std::vector<TriangleSurface> frames;
-  for (int k = 0; k < 6; ++k)
-  {
-    frames.push_back(dmat_test::movedRigidly(s, dmat_test::rotationAbout(Vec3(0, 1, 0), 0.1 * k),
-      Vec3(0, 0.05 * k, 0)));
-  }
-  MedialMesh reference;
-  reference.centers = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0)};
-  reference.radii = {0.45, 0.4, 0.28};
-  reference.edges = {{0, 1}, {1, 2}};
+  const std::vector<TriangleSurface> frames = capsuleFrames(6);
+  const MedialMesh reference = capsuleReference();
   RefinementTarget placement;
   placement.sequencePlacedSpheres = 4;
   for (int threads : {1, 2})
