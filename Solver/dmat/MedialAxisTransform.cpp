@@ -383,11 +383,14 @@ std::vector<MedialAxisResult> medialAxisTransforms(const TriangleSurface& input,
   const MedialAxisParameters& parameters, const std::vector<int>& sphereCounts,
   const std::function<bool()>& cancelled, const std::function<void(double)>& progress)
 {
-  parameters.validate();
   if (sphereCounts.empty())
   {
     throw std::invalid_argument("the medial axis transforms need at least one sphere count");
   }
+  // parameters.targetSpheres is not used: the counts are checked below.
+  MedialAxisParameters checked = parameters;
+  checked.targetSpheres = sphereCounts.front();
+  checked.validate();
   for (int count : sphereCounts)
   {
     const std::string error = targetSpheresError(count);

@@ -247,6 +247,9 @@ TEST(Threads, TheTransformsAtSeveralCountsAreEachTheTransformOfThatCount)
   EXPECT_NE(both[0].mesh.sphereCount(), both[1].mesh.sphereCount());
   EXPECT_THROW(medialAxisTransforms(s, parameters, {}), std::invalid_argument);
   EXPECT_THROW(medialAxisTransforms(s, parameters, {12, 1}), std::invalid_argument);
+  // Its own count is not one of them.
+  parameters.targetSpheres = 0;
+  EXPECT_EQ(medialAxisTransforms(s, parameters, {12}).front().mesh.radii, both[0].mesh.radii);
 }
 
 // A cancellation while the frames are refitted side by side ends the
