@@ -46,12 +46,14 @@ void parallelLoop(std::size_t count,
       }
       return stopped.load();
     };
-    if (stop())
-    {
-      return;
-    }
     try
     {
+      // Inside the try: the caller's test may throw too, and nothing may
+      // leave a parallel region.
+      if (stop())
+      {
+        return;
+      }
       item(thread, n, stop);
     }
     catch (const FitCancelled&)

@@ -170,3 +170,31 @@ TEST(ParallelLoop, ACancellationOfTheCallerEndsTheLoopWithFitCancelled)
       FitCancelled);
   }
 }
+
+TEST(ParallelLoop, ACallerTestThatThrowsIsRethrownNotLetOutOfTheThreads)
+{
+  for (int requested : {1, 2})
+  {
+    ScopedThreadCount threads(requested);
+    // Each item waits for the caller's first poll, so the calling thread
+    // takes an item (the others cannot take them all), and that poll throws.
+    std::atomic<int> polls{0};
+    EXPECT_THROW(parallelLoop(
+                   kItems,
+                   [&](int, std::size_t, const std::function<bool()>& stop) {
+                     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+                     while (polls == 0 && !stop() && std::chrono::steady_clock::now() < until)
+                     {
+                       std::this_thread::sleep_for(std::chrono::milliseconds(1));
+                     }
+                   },
+                   {},
+                   [&]() -> bool {
+                     ++polls;
+                     throw std::runtime_error("the caller's test failed");
+                   }),
+      std::runtime_error)
+      << requested << " threads";
+    EXPECT_EQ(polls.load(), 1) << requested << " threads";
+  }
+}
