@@ -451,7 +451,6 @@ RefinedSequence fitSequenceToTarget(const FrameSource& frames, const MedialMesh&
       fit = std::make_unique<SequenceFit>(refined, referenceSurface, referenceFrame,
         frames.frameCount, refitParameters, frames.names);
     }
-    std::vector<int> fittedBy(order.size(), 0);
     std::mutex callerCode;
     parallelLoop(
       order.size(),
@@ -480,7 +479,6 @@ RefinedSequence fitSequenceToTarget(const FrameSource& frames, const MedialMesh&
         {
           fit.keepFrameAsIs(k, surface, centers, radii, previous.energy);
         }
-        fittedBy[k] = thread;
       },
       [&](std::size_t done) {
         const std::lock_guard<std::mutex> lock(callerCode);
@@ -497,12 +495,17 @@ RefinedSequence fitSequenceToTarget(const FrameSource& frames, const MedialMesh&
     {
       results.push_back(fit->takeResult());
     }
+    // Each frame is in the result of the thread that fitted it (the others
+    // leave it unfitted, frame -1).
     SequenceResult result = std::move(results[0]);
-    for (std::size_t k = 0; k < order.size(); ++k)
+    for (std::size_t t = 1; t < results.size(); ++t)
     {
-      if (fittedBy[k] != 0)
+      for (std::size_t k = 0; k < result.frames.size(); ++k)
       {
-        result.frames[k] = std::move(results[fittedBy[k]].frames[k]);
+        if (results[t].frames[k].frame >= 0)
+        {
+          result.frames[k] = std::move(results[t].frames[k]);
+        }
       }
     }
     out.reference = refined;
