@@ -27,6 +27,7 @@ add_library(dmat_solver STATIC
   dmat/FrameFitter.cpp
   dmat/ReconstructionError.cpp
   dmat/SequenceFitter.cpp
+  dmat/CachedFrames.cpp
   dmat/WindingNumber.cpp
   dmat/Delaunay.cpp
   dmat/VoronoiMedialMesh.cpp

@@ -28,6 +28,7 @@ set(DMAT_SOLVER_TESTS
   test_dmat_mat_cli
   test_threads
   test_parallel_loop
+  test_cached_frames
   test_parser_fuzz
   test_winding_number
   test_voronoi_medial_mesh

@@ -1,5 +1,6 @@
 // dmat-fit: fit one consistent medial mesh to an animated triangle-mesh
 // sequence (OBJ frames) from the command line, like TTK's standalone programs.
+#include "dmat/CachedFrames.h"
 #include "dmat/FileIO.h"
 #include "dmat/MaFile.h"
 #include "dmat/MedialAxisTransform.h"
@@ -29,6 +30,10 @@
 namespace
 {
 namespace fs = std::filesystem;
+
+/// Parsed frames kept in memory, at most (horse-gallop's 48 take 19 MB; a
+/// 539k-vertex frame 26 MB): past it, frames are parsed at each pass.
+constexpr std::size_t kFrameCacheBytes = std::size_t(1) << 30;
 
 const char* const kUsage =
   "usage: dmat-fit (--frames F1.obj F2.obj ... | --frames-dir DIR) [--medial REF.ma | --spheres N]\n"
@@ -583,13 +588,19 @@ int run(int argc, char** argv)
     dmat::ensureWritableFolder(o.out);
   }
 
+  // Each file is parsed once (within the cache's budget): the extents of
+  // --reference-frame auto, the fit and each refit load every frame.
   double readSeconds = 0.0;
-  const auto readFrame = [&](int k) {
+  dmat::FrameSource files;
+  files.frameCount = static_cast<int>(o.frames.size());
+  files.load = [&](int k) {
     const auto t0 = Clock::now();
     dmat::TriangleSurface s = dmat::readObjFile(o.frames[k]);
     readSeconds += std::chrono::duration<double>(Clock::now() - t0).count();
     return s;
   };
+  dmat::FrameSource source = dmat::cachedFrames(std::move(files), kFrameCacheBytes);
+  const auto readFrame = source.load;
   if (o.referenceAuto)
   {
     std::vector<double> extents(o.frames.size());
@@ -649,17 +660,7 @@ int run(int argc, char** argv)
     return m;
   }();
 
-  dmat::FrameSource source;
-  source.frameCount = static_cast<int>(o.frames.size());
-  source.load = [&](int k) {
-    if (k == o.referenceFrame && referenceSurface)
-    {
-      dmat::TriangleSurface s = std::move(*referenceSurface);
-      referenceSurface.reset();
-      return s;
-    }
-    return readFrame(k);
-  };
+  referenceSurface.reset();
   for (const std::string& frame : o.frames)
   {
     source.names.push_back(fs::path(frame).filename().string());

@@ -11,7 +11,14 @@ appendix's fit), against the better per frame of `dmat-mat --spheres N` of that 
 for the cat, Q-MAT's mesh of that pose (`dmat-mat --evaluate`). Every error is
 converted to the reference frame's bounding-box diagonal.
 
+`--variant "LABEL=ARGS"` (repeatable) adds a row "LABEL" after "this fit" for
+every reference: this fit with those further `dmat-fit` arguments (e.g.
+`--variant "longer search=--update-patience 1 --update-tolerance 0.003"`);
+`--no-comparison-rows` leaves out the "all spheres from the reference frame"
+and "appendix" rows.
+
     pvpython Testing/Benchmarks/accuracy_table.py [--spheres 200] [--only creature,curl,tube]
+        [--variant "LABEL=ARGS" ...] [--no-comparison-rows]
 """
 import argparse
 import os
@@ -63,9 +70,12 @@ def fit(frames, reference, spheres, extra):
     """Per frame (mean, max) as fractions of the reference diagonal, the
     reference frame used, stage-2 drops and seconds."""
     start = time.time()
-    out = subprocess.run([os.path.join(BIN, "dmat-fit"), "--frames", *frames, "--spheres",
+    run = subprocess.run([os.path.join(BIN, "dmat-fit"), "--frames", *frames, "--spheres",
                           str(spheres), "--reference-frame", str(reference), *extra],
-                         check=True, capture_output=True, text=True).stdout
+                         capture_output=True, text=True)
+    if run.returncode != 0:
+        sys.exit("dmat-fit %s failed: %s" % (" ".join(extra), run.stderr.strip()))
+    out = run.stdout
     rows = [ROW.match(l) for l in out.splitlines()]
     errors = [(float(m.group(2)), float(m.group(4))) for m in rows if m]
     used = int(re.search(r"reference frame (\d+),", out).group(1))
@@ -112,8 +122,19 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--spheres", type=int, default=200)
     parser.add_argument("--only", default="horse,cat,creature,curl,tube")
+    parser.add_argument("--variant", action="append", default=[], metavar="LABEL=ARGS",
+                        help="a further row: this fit with these dmat-fit arguments")
+    parser.add_argument("--no-comparison-rows", action="store_true",
+                        help="leave out the 'all spheres' and 'appendix' rows")
     args = parser.parse_args()
     wanted = args.only.split(",")
+    variants = []
+    for v in args.variant:
+        label, sep, extra = v.partition("=")
+        if not sep or not label.strip() or not extra.split():
+            parser.error("--variant takes LABEL=ARGS, e.g. 'longer search=--update-tolerance "
+                         "0.003', not %r" % v)
+        variants.append((label.strip(), extra.split()))
     with tempfile.TemporaryDirectory(prefix="dmat_accuracy_") as scratch:
         sequences = []
         horse = os.path.join(SHARED, "horse-gallop")
@@ -146,7 +167,10 @@ def main():
                 label = "%s (%d), %s" % (name, len(frames), "auto = %d" % used
                                          if reference == "auto" else "frame %d" % used)
                 report(label, "this fit", errors, base, d, drops, seconds)
-                if reference != "auto":
+                for variant, extra in variants:
+                    errors, _, drops, seconds = fit(frames, reference, args.spheres, extra)
+                    report(label, variant, errors, base, d, drops, seconds)
+                if reference != "auto" and not args.no_comparison_rows:
                     errors, _, drops, seconds = fit(
                         frames, reference, args.spheres, ["--sequence-spheres", "0"])
                     report(label, "all spheres from the reference frame", errors, base, d,
