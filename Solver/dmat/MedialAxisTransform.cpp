@@ -299,10 +299,10 @@ void refineCandidate(const TriangleSurface& surface, double diagonal, Candidate&
   }
 }
 
-Candidate simplifyAndRefine(const TriangleSurface& surface, const MedialMesh& initial,
-  const std::vector<SphereQuadric>& slabQuadrics, const std::vector<SphereQuadric>& touching,
-  double contactWeight, const MedialAxisParameters& parameters, double diagonal,
-  const std::function<bool()>& cancelled)
+/// The collapse quadrics: the slabs' tangent quadrics plus the contact
+/// quadrics times `contactWeight`.
+std::vector<SphereQuadric> weightedQuadrics(const std::vector<SphereQuadric>& slabQuadrics,
+  const std::vector<SphereQuadric>& touching, double contactWeight)
 {
   std::vector<SphereQuadric> quadrics = slabQuadrics;
   for (std::size_t k = 0; k < quadrics.size() && contactWeight > 0.0; ++k)
@@ -313,9 +313,25 @@ Candidate simplifyAndRefine(const TriangleSurface& surface, const MedialMesh& in
     weighted.c *= contactWeight;
     quadrics[k] += weighted;
   }
+  return quadrics;
+}
+
+SimplificationParameters simplificationParameters(
+  const MedialAxisParameters& parameters, double diagonal)
+{
   SimplificationParameters simplification;
   simplification.targetSpheres = parameters.targetSpheres;
   simplification.stabilityOffset = parameters.relativeStabilityOffset * diagonal * diagonal;
+  return simplification;
+}
+
+/// The candidate of parameters.targetSpheres spheres from `simplified`, the
+/// collapses of `initial` with `quadrics` to that count.
+Candidate refinedCandidate(const TriangleSurface& surface, const MedialMesh& initial,
+  const std::vector<SphereQuadric>& quadrics, const SimplificationResult& simplified,
+  const MedialAxisParameters& parameters, double diagonal, const std::function<bool()>& cancelled)
+{
+  SimplificationParameters simplification = simplificationParameters(parameters, diagonal);
   const auto simplifiedCandidate = [&](const SimplificationResult& simplified) {
     Candidate c;
     c.mesh = simplified.mesh;
@@ -328,7 +344,7 @@ Candidate simplifyAndRefine(const TriangleSurface& surface, const MedialMesh& in
     }
     return c;
   };
-  Candidate c = simplifiedCandidate(simplifyMedialMesh(initial, quadrics, simplification, cancelled));
+  Candidate c = simplifiedCandidate(simplified);
   const std::vector<int> lone = loneSpheres(c.mesh);
   if (parameters.reuseLoneSphereBudget && !lone.empty() && c.mesh.sphereCount() > 1)
   {
@@ -552,21 +568,30 @@ std::vector<MedialAxisResult> transformsOfUnitSurface(const TriangleSurface& sur
   // sensitive to the weight (horse frame 0 at 200 spheres: mean 1.94e-3 ..
   // 2.14e-3 of the diagonal over weights 0 .. 1), so the lowest-error
   // candidate of each sphere count is kept.
+  // One run of the collapses serves every sphere count (they pass through
+  // the larger counts on the way to the smallest).
   const int weights = static_cast<int>(parameters.contactWeights.size());
   const int perCount = weights * static_cast<int>(initials.size());
   const int count = perCount * static_cast<int>(sphereCounts.size());
   std::vector<Candidate> candidates(count);
   std::vector<std::string> errors(count);
 #pragma omp parallel for schedule(dynamic, 1)
-  for (int k = 0; k < count; ++k)
+  for (int k = 0; k < perCount; ++k)
   {
-    const int i = (k % perCount) / weights;
-    MedialAxisParameters forCount = parameters;
-    forCount.targetSpheres = sphereCounts[k / perCount];
+    const int i = k / weights;
     try
     {
-      candidates[k] = simplifyAndRefine(surface, initials[i].mesh, slabQuadrics[i], touching[i],
-        parameters.contactWeights[k % weights], forCount, diagonal, cancelled);
+      const std::vector<SphereQuadric> quadrics =
+        weightedQuadrics(slabQuadrics[i], touching[i], parameters.contactWeights[k % weights]);
+      const std::vector<SimplificationResult> simplified = simplifyMedialMeshTo(initials[i].mesh,
+        quadrics, simplificationParameters(parameters, diagonal), sphereCounts, cancelled);
+      for (std::size_t t = 0; t < sphereCounts.size(); ++t)
+      {
+        MedialAxisParameters forCount = parameters;
+        forCount.targetSpheres = sphereCounts[t];
+        candidates[t * perCount + k] = refinedCandidate(
+          surface, initials[i].mesh, quadrics, simplified[t], forCount, diagonal, cancelled);
+      }
     }
     catch (const FitCancelled&)
     {

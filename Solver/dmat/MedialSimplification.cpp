@@ -408,23 +408,92 @@ public:
 private:
   std::vector<Candidate> items_;
 };
+/// The live spheres of `complex` as a medial mesh (in index order).
+MedialMesh compactedMesh(const Complex& complex)
+{
+  std::vector<int> index(complex.sphere.size(), -1);
+  MedialMesh mesh;
+  for (int l = 0; l < static_cast<int>(complex.sphere.size()); ++l)
+  {
+    if (complex.alive[l])
+    {
+      index[l] = mesh.sphereCount();
+      mesh.centers.push_back(centerOf(complex.sphere[l]));
+      mesh.radii.push_back(complex.sphere[l][3]);
+    }
+  }
+  for (int u = 0; u < static_cast<int>(complex.sphere.size()); ++u)
+  {
+    for (int v : complex.neighbors[u])
+    {
+      if (u < v)
+      {
+        mesh.edges.push_back({index[u], index[v]});
+      }
+    }
+  }
+  for (int id = 0; id < static_cast<int>(complex.triangles.size()); ++id)
+  {
+    if (complex.triangleAlive[id])
+    {
+      const Triangle& t = complex.triangles[id];
+      mesh.triangles.push_back({index[t[0]], index[t[1]], index[t[2]]});
+    }
+  }
+  validateMedialMesh(mesh);
+  return mesh;
+}
 } // namespace
 
 SimplificationResult simplifyMedialMesh(const MedialMesh& initial,
   std::vector<SphereQuadric> quadrics, const SimplificationParameters& parameters,
   const std::function<bool()>& cancelled)
 {
+  return std::move(simplifyMedialMeshTo(
+    initial, std::move(quadrics), parameters, {parameters.targetSpheres}, cancelled)[0]);
+}
+
+std::vector<SimplificationResult> simplifyMedialMeshTo(const MedialMesh& initial,
+  std::vector<SphereQuadric> quadrics, const SimplificationParameters& parameters,
+  const std::vector<int>& targets, const std::function<bool()>& cancelled)
+{
   validateMedialMesh(initial);
   if (quadrics.size() != initial.centers.size())
   {
     throw std::invalid_argument("simplifyMedialMesh: one quadric per sphere expected");
   }
-  if (parameters.targetSpheres < 1)
+  if (targets.empty())
   {
-    throw std::invalid_argument("simplifyMedialMesh: the target sphere count must be >= 1");
+    throw std::invalid_argument("simplifyMedialMesh: at least one target sphere count expected");
+  }
+  for (int target : targets)
+  {
+    if (target < 1)
+    {
+      throw std::invalid_argument("simplifyMedialMesh: the target sphere count must be >= 1");
+    }
   }
   Complex complex(initial, std::move(quadrics));
+  // The collapses do not depend on the target, which only stops them: the
+  // run to the smallest target passes through every larger one, and its
+  // state there is what a run to that target ends with.
+  const int smallest = *std::min_element(targets.begin(), targets.end());
+  std::vector<SimplificationResult> results(targets.size());
+  std::vector<char> taken(targets.size(), 0);
   SimplificationResult result;
+  const auto takeReached = [&]() {
+    for (std::size_t t = 0; t < targets.size(); ++t)
+    {
+      if (!taken[t] && complex.aliveCount <= targets[t])
+      {
+        results[t].collapses = result.collapses;
+        results[t].forcedCollapses = result.forcedCollapses;
+        results[t].mesh = compactedMesh(complex);
+        taken[t] = 1;
+      }
+    }
+  };
+  takeReached();
 
   CandidateHeap queue;
   const auto push = [&](int a, int b) {
@@ -452,7 +521,7 @@ SimplificationResult simplifyMedialMesh(const MedialMesh& initial,
 
   fill();
   bool forced = false;
-  while (complex.aliveCount > parameters.targetSpheres)
+  while (complex.aliveCount > smallest)
   {
     if (queue.empty())
     {
@@ -496,43 +565,24 @@ SimplificationResult simplifyMedialMesh(const MedialMesh& initial,
     {
       push(c.u, x);
     }
+    takeReached();
     if (cancelled && result.collapses % 1000 == 0 && cancelled())
     {
       throw std::runtime_error("the simplification was cancelled");
     }
   }
 
-  // Compact the live spheres into the result.
-  std::vector<int> index(complex.sphere.size(), -1);
-  MedialMesh& mesh = result.mesh;
-  for (int l = 0; l < static_cast<int>(complex.sphere.size()); ++l)
+  // Stuck above a target (no edge left): that run would end here too.
+  for (std::size_t t = 0; t < targets.size(); ++t)
   {
-    if (complex.alive[l])
+    if (!taken[t])
     {
-      index[l] = mesh.sphereCount();
-      mesh.centers.push_back(centerOf(complex.sphere[l]));
-      mesh.radii.push_back(complex.sphere[l][3]);
+      results[t].collapses = result.collapses;
+      results[t].forcedCollapses = result.forcedCollapses;
+      results[t].mesh = compactedMesh(complex);
+      taken[t] = 1;
     }
   }
-  for (int u = 0; u < static_cast<int>(complex.sphere.size()); ++u)
-  {
-    for (int v : complex.neighbors[u])
-    {
-      if (u < v)
-      {
-        mesh.edges.push_back({index[u], index[v]});
-      }
-    }
-  }
-  for (int id = 0; id < static_cast<int>(complex.triangles.size()); ++id)
-  {
-    if (complex.triangleAlive[id])
-    {
-      const Triangle& t = complex.triangles[id];
-      mesh.triangles.push_back({index[t[0]], index[t[1]], index[t[2]]});
-    }
-  }
-  validateMedialMesh(mesh);
-  return result;
+  return results;
 }
 } // namespace dmat

@@ -61,4 +61,12 @@ struct SimplificationResult
 SimplificationResult simplifyMedialMesh(const MedialMesh& initial,
   std::vector<SphereQuadric> quadrics, const SimplificationParameters& parameters,
   const std::function<bool()>& cancelled = {});
+
+/// The same for several targets at once (parameters.targetSpheres is not
+/// used): one run of the collapses to the smallest, which passes through the
+/// larger ones; result t is exactly what simplifyMedialMesh to targets[t]
+/// gives.
+std::vector<SimplificationResult> simplifyMedialMeshTo(const MedialMesh& initial,
+  std::vector<SphereQuadric> quadrics, const SimplificationParameters& parameters,
+  const std::vector<int>& targets, const std::function<bool()>& cancelled = {});
 } // namespace dmat

@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <random>
 
 using namespace dmat;
@@ -157,4 +159,109 @@ TEST(MedialSimplification, BadInputIsRejected)
   EXPECT_THROW(simplifyMedialMesh(m, std::vector<SphereQuadric>(1), p), std::invalid_argument);
   p.targetSpheres = 0;
   EXPECT_THROW(simplifyMedialMesh(m, std::vector<SphereQuadric>(2), p), std::invalid_argument);
+}
+
+namespace
+{
+void expectSameResult(const SimplificationResult& a, const SimplificationResult& b, int target)
+{
+  EXPECT_EQ(a.mesh.centers, b.mesh.centers) << "target " << target;
+  EXPECT_EQ(a.mesh.radii, b.mesh.radii) << "target " << target;
+  EXPECT_EQ(a.mesh.edges, b.mesh.edges) << "target " << target;
+  EXPECT_EQ(a.mesh.triangles, b.mesh.triangles) << "target " << target;
+  EXPECT_EQ(a.collapses, b.collapses) << "target " << target;
+  EXPECT_EQ(a.forcedCollapses, b.forcedCollapses) << "target " << target;
+}
+
+/// A strip of slabs (two rows of spheres, triangles between them) and one
+/// sphere in no edge, which no collapse can reach: the collapses get stuck
+/// at 2 spheres.
+MedialMesh stripAndLoneSphere(int columns)
+{
+  MedialMesh m;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> jitter(-0.05, 0.05);
+  for (int c = 0; c < columns; ++c)
+  {
+    for (int r = 0; r < 2; ++r)
+    {
+      m.centers.push_back(Vec3(c + jitter(rng), r + jitter(rng), jitter(rng)));
+      m.radii.push_back(0.4 + jitter(rng));
+    }
+  }
+  for (int c = 0; c + 1 < columns; ++c)
+  {
+    const int a = 2 * c, b = 2 * c + 1, d = 2 * c + 2, e = 2 * c + 3;
+    m.triangles.push_back({a, b, d});
+    m.triangles.push_back({b, e, d});
+  }
+  m.edges = {};
+  for (const Triangle& t : m.triangles)
+  {
+    for (int i = 0; i < 3; ++i)
+    {
+      const int u = std::min(t[i], t[(i + 1) % 3]), v = std::max(t[i], t[(i + 1) % 3]);
+      if (std::find(m.edges.begin(), m.edges.end(), std::array<int, 2>{u, v}) == m.edges.end())
+      {
+        m.edges.push_back({u, v});
+      }
+    }
+  }
+  m.centers.push_back(Vec3(0, 5, 0));
+  m.radii.push_back(0.3);
+  return m;
+}
+} // namespace
+
+TEST(MedialSimplification, OneRunToSeveralTargetsGivesEachTargetsOwnResult)
+{
+  // simplifyMedialMeshTo is what simplifyMedialMesh gives at each target:
+  // targets above the sphere count (nothing to do), on the way, and below
+  // where the collapses get stuck (the lone sphere and one more).
+  const MedialMesh m = stripAndLoneSphere(8);
+  std::vector<Vec3> surface;
+  for (int l = 0; l < m.sphereCount(); ++l)
+  {
+    for (const Vec3& d : std::vector<Vec3>{Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0),
+           Vec3(0, -1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)})
+    {
+      surface.push_back(m.centers[l] + m.radii[l] * d);
+    }
+  }
+  const std::vector<SphereQuadric> quadrics = surfaceQuadrics(m, surface);
+  SimplificationParameters p;
+  const std::vector<int> targets = {12, 40, 1, 5, 17, 2, 16};
+  const std::vector<SimplificationResult> all = simplifyMedialMeshTo(m, quadrics, p, targets);
+  ASSERT_EQ(all.size(), targets.size());
+  for (std::size_t t = 0; t < targets.size(); ++t)
+  {
+    p.targetSpheres = targets[t];
+    expectSameResult(all[t], simplifyMedialMesh(m, quadrics, p), targets[t]);
+  }
+  EXPECT_EQ(all[1].mesh.sphereCount(), 17); // 40: the 17 spheres as they are
+  EXPECT_EQ(all[1].collapses, 0);
+  EXPECT_EQ(all[0].mesh.sphereCount(), 12);
+  EXPECT_EQ(all[2].mesh.sphereCount(), 2); // 1: stuck at the lone sphere and one more
+  EXPECT_EQ(all[5].mesh.sphereCount(), 2);
+  EXPECT_THROW(simplifyMedialMeshTo(m, quadrics, p, {}), std::invalid_argument);
+  EXPECT_THROW(simplifyMedialMeshTo(m, quadrics, p, {5, 0}), std::invalid_argument);
+}
+
+TEST(MedialSimplification, OneRunToSeveralTargetsOnTheHorse)
+{
+  DMAT_REQUIRE_SHARED_DATA();
+  const TriangleSurface surface = readObjFile(dmat_test::sharedDataPath("horse-gallop/0001.obj"));
+  const MedialMesh mesh =
+    readMaFile(dmat_test::sharedDataPath("medial/horse-gallop_0001_qmat_n200.ma"));
+  const std::vector<SphereQuadric> quadrics = surfaceQuadrics(mesh, surface.vertices);
+  SimplificationParameters p;
+  const std::vector<int> targets = {150, 120, 199, 60};
+  const std::vector<SimplificationResult> all = simplifyMedialMeshTo(mesh, quadrics, p, targets);
+  for (std::size_t t = 0; t < targets.size(); ++t)
+  {
+    p.targetSpheres = targets[t];
+    const SimplificationResult one = simplifyMedialMesh(mesh, quadrics, p);
+    EXPECT_EQ(one.mesh.sphereCount(), targets[t]);
+    expectSameResult(all[t], one, targets[t]);
+  }
 }
