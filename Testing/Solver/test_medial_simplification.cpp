@@ -44,6 +44,26 @@ std::vector<SphereQuadric> surfaceQuadrics(const MedialMesh& mesh, const std::ve
 }
 } // namespace
 
+namespace
+{
+/// Horse-gallop frame 0001 and Q-MAT's 200-sphere mesh of it, with the
+/// quadrics of its vertices (../shared/data).
+struct HorseCase
+{
+  TriangleSurface surface;
+  MedialMesh mesh;
+  std::vector<SphereQuadric> quadrics;
+};
+HorseCase horseCase()
+{
+  HorseCase c;
+  c.surface = readObjFile(dmat_test::sharedDataPath("horse-gallop/0001.obj"));
+  c.mesh = readMaFile(dmat_test::sharedDataPath("medial/horse-gallop_0001_qmat_n200.ma"));
+  c.quadrics = surfaceQuadrics(c.mesh, c.surface.vertices);
+  return c;
+}
+} // namespace
+
 TEST(SphereQuadric, ErrorIsTheSumOfSquaredTangentPlaneResiduals)
 {
   std::mt19937 rng(1);
@@ -121,10 +141,10 @@ TEST(MedialSimplification, UnstableSpikesCollapseBeforeStableEdges)
 TEST(MedialSimplification, HorseMedialMeshStaysValidDeterministicAndClose)
 {
   DMAT_REQUIRE_SHARED_DATA();
-  const TriangleSurface surface = readObjFile(dmat_test::sharedDataPath("horse-gallop/0001.obj"));
-  const MedialMesh mesh =
-    readMaFile(dmat_test::sharedDataPath("medial/horse-gallop_0001_qmat_n200.ma"));
-  const std::vector<SphereQuadric> quadrics = surfaceQuadrics(mesh, surface.vertices);
+  const HorseCase horse = horseCase();
+  const TriangleSurface& surface = horse.surface;
+  const MedialMesh& mesh = horse.mesh;
+  const std::vector<SphereQuadric>& quadrics = horse.quadrics;
   SimplificationParameters p;
   p.targetSpheres = 120;
   p.validateEachStep = true;
@@ -250,10 +270,9 @@ TEST(MedialSimplification, OneRunToSeveralTargetsGivesEachTargetsOwnResult)
 TEST(MedialSimplification, OneRunToSeveralTargetsOnTheHorse)
 {
   DMAT_REQUIRE_SHARED_DATA();
-  const TriangleSurface surface = readObjFile(dmat_test::sharedDataPath("horse-gallop/0001.obj"));
-  const MedialMesh mesh =
-    readMaFile(dmat_test::sharedDataPath("medial/horse-gallop_0001_qmat_n200.ma"));
-  const std::vector<SphereQuadric> quadrics = surfaceQuadrics(mesh, surface.vertices);
+  const HorseCase horse = horseCase();
+  const MedialMesh& mesh = horse.mesh;
+  const std::vector<SphereQuadric>& quadrics = horse.quadrics;
   SimplificationParameters p;
   const std::vector<int> targets = {150, 120, 199, 60};
   const std::vector<SimplificationResult> all = simplifyMedialMeshTo(mesh, quadrics, p, targets);
