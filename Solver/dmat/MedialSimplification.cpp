@@ -481,10 +481,12 @@ std::vector<SimplificationResult> simplifyMedialMeshTo(const MedialMesh& initial
   std::vector<SimplificationResult> results(targets.size());
   std::vector<char> taken(targets.size(), 0);
   SimplificationResult result;
-  const auto takeReached = [&]() {
+  // The state is taken for every target it has reached (or, `stuck`, for
+  // every target left: no edge is left to collapse).
+  const auto takeReached = [&](bool stuck) {
     for (std::size_t t = 0; t < targets.size(); ++t)
     {
-      if (!taken[t] && complex.aliveCount <= targets[t])
+      if (!taken[t] && (stuck || complex.aliveCount <= targets[t]))
       {
         results[t].collapses = result.collapses;
         results[t].forcedCollapses = result.forcedCollapses;
@@ -493,7 +495,7 @@ std::vector<SimplificationResult> simplifyMedialMeshTo(const MedialMesh& initial
       }
     }
   };
-  takeReached();
+  takeReached(false);
 
   CandidateHeap queue;
   const auto push = [&](int a, int b) {
@@ -565,24 +567,15 @@ std::vector<SimplificationResult> simplifyMedialMeshTo(const MedialMesh& initial
     {
       push(c.u, x);
     }
-    takeReached();
+    takeReached(false);
     if (cancelled && result.collapses % 1000 == 0 && cancelled())
     {
       throw std::runtime_error("the simplification was cancelled");
     }
   }
 
-  // Stuck above a target (no edge left): that run would end here too.
-  for (std::size_t t = 0; t < targets.size(); ++t)
-  {
-    if (!taken[t])
-    {
-      results[t].collapses = result.collapses;
-      results[t].forcedCollapses = result.forcedCollapses;
-      results[t].mesh = compactedMesh(complex);
-      taken[t] = 1;
-    }
-  }
+  // Stuck above a target: the run to it would end here too.
+  takeReached(true);
   return results;
 }
 } // namespace dmat
